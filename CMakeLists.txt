@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.22)
+project(SkyGraph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SKYGRAPH_WERROR "Treat warnings as errors" ON)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# GCC 12 false positives: designated initializers (PR 96868) and std::string at -O3 (PR 105329).
+add_compile_options(-Wno-missing-field-initializers -Wno-restrict)
+if(SKYGRAPH_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(engine)
+add_subdirectory(sims)
+add_subdirectory(nodes)
+
+enable_testing()
+add_subdirectory(tests)

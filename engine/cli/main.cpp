@@ -1,0 +1,194 @@
+// skygraph-run: the headless engine. Runs, resumes and validates graph files, lists node types.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/file/graph_file.h"
+#include "engine/run/runner.h"
+#include "nodes/register_all.h"
+
+namespace {
+
+using namespace skygraph;
+
+const char* kUsage =
+    "usage:\n"
+    "  skygraph-run run GRAPH [--episodes N] [--seed S] [--out DIR] [--set NAME=VALUE ...]\n"
+    "                         [--checkpoint-every N] [--keep-checkpoints N]\n"
+    "      Runs GRAPH headless and writes a run directory (default runs/<graph>-<time>):\n"
+    "      graph.json, run.json, episodes.csv, events.jsonl, checkpoints/.\n"
+    "  skygraph-run resume DIR [--episodes N]\n"
+    "      Continues the run in DIR from its last checkpoint, up to N episodes in all.\n"
+    "  skygraph-run validate GRAPH [--set NAME=VALUE ...]\n"
+    "      Checks GRAPH and lists every problem as file:line:column: message.\n"
+    "  skygraph-run nodes [--json]\n"
+    "      Lists the node types with their ports and parameters.\n"
+    "  skygraph-run --version | --help\n"
+    "exit codes: 0 done, 2 bad input, 3 failure while running, 130 interrupted\n";
+
+int usage(const std::string& problem) {
+  std::cerr << "skygraph-run: " << problem << "\n\n" << kUsage;
+  return kExitBadInput;
+}
+
+bool parseLong(const std::string& s, long min, long& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (errno != 0 || *end != '\0' || v < min) return false;
+  out = v;
+  return true;
+}
+
+bool parseSeed(const std::string& s, std::uint64_t& out) {
+  if (s.empty() || s[0] == '-') return false;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (errno != 0 || *end != '\0') return false;
+  out = v;
+  return true;
+}
+
+struct Args {
+  std::vector<std::string> positional;
+  std::optional<long> episodes;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  std::vector<std::pair<std::string, std::string>> sets;
+  long checkpoint_every = 0;
+  long keep_checkpoints = 3;
+  bool json = false;
+};
+
+// Returns an error text, or empty on success; `allowed` lists the options of the command.
+std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::string>& allowed,
+                      Args& r) {
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::string& s = a[i];
+    if (s.rfind("--", 0) != 0) {
+      r.positional.push_back(s);
+      continue;
+    }
+    std::string name = s, value;
+    bool has_value = false;
+    if (auto eq = s.find('='); eq != std::string::npos && s.rfind("--set", 0) != 0) {
+      name = s.substr(0, eq);
+      value = s.substr(eq + 1);
+      has_value = true;
+    }
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+      return "unknown option '" + name + "' for this command";
+    if (name == "--json") {
+      r.json = true;
+      continue;
+    }
+    if (!has_value) {
+      if (i + 1 >= a.size()) return "option " + name + " needs a value";
+      value = a[++i];
+    }
+    long n = 0;
+    if (name == "--episodes") {
+      if (!parseLong(value, 1, n)) return "--episodes needs a whole number >= 1, not '" + value + "'";
+      r.episodes = n;
+    } else if (name == "--seed") {
+      std::uint64_t seed = 0;
+      if (!parseSeed(value, seed)) return "--seed needs a whole number >= 0, not '" + value + "'";
+      r.seed = seed;
+    } else if (name == "--out") {
+      if (value.empty()) return "--out needs a directory";
+      r.out = value;
+    } else if (name == "--checkpoint-every") {
+      if (!parseLong(value, 0, n)) return "--checkpoint-every needs a whole number >= 0";
+      r.checkpoint_every = n;
+    } else if (name == "--keep-checkpoints") {
+      if (!parseLong(value, 1, n)) return "--keep-checkpoints needs a whole number >= 1";
+      r.keep_checkpoints = n;
+    } else if (name == "--set") {
+      const auto eq = value.find('=');
+      if (eq == std::string::npos || eq == 0) return "--set needs NAME=VALUE, not '" + value + "'";
+      r.sets.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> all(argv + 1, argv + argc);
+  if (all.empty()) return usage("no command given");
+  const std::string cmd = all.front();
+  const std::vector<std::string> rest(all.begin() + 1, all.end());
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (cmd == "--version") {
+    std::cout << "skygraph-run " << skygraphVersion() << "\n";
+    return kExitOk;
+  }
+
+  NodeRegistry registry;
+  registerAllNodes(registry);
+  Args args;
+
+  if (cmd == "nodes") {
+    if (auto e = parseArgs(rest, {"--json"}, args); !e.empty()) return usage(e);
+    if (!args.positional.empty()) return usage("nodes takes no file");
+    if (args.json)
+      std::cout << registry.toJson().dump(2) << "\n";
+    else
+      std::cout << registry.toText();
+    return kExitOk;
+  }
+  if (cmd == "validate") {
+    if (auto e = parseArgs(rest, {"--set"}, args); !e.empty()) return usage(e);
+    if (args.positional.size() != 1) return usage("validate needs exactly one GRAPH file");
+    LoadOptions lo;
+    lo.sets = args.sets;
+    LoadResult r = loadGraphFile(args.positional[0], registry, lo);
+    if (!r.ok()) {
+      std::cerr << formatProblems(r.problems);
+      std::cerr << r.problems.size() << (r.problems.size() == 1 ? " problem" : " problems")
+                << " in " << args.positional[0] << "\n";
+      return kExitBadInput;
+    }
+    std::cout << args.positional[0] << ": ok (" << r.graph->modules().size() << " modules, "
+              << r.graph->links().size() << " links)\n";
+    return kExitOk;
+  }
+  if (cmd == "run") {
+    if (auto e = parseArgs(rest, {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
+                                  "--keep-checkpoints"},
+                           args);
+        !e.empty())
+      return usage(e);
+    if (args.positional.size() != 1) return usage("run needs exactly one GRAPH file");
+    RunOptions o;
+    o.graph_file = args.positional[0];
+    o.episodes = args.episodes;
+    o.seed = args.seed;
+    o.out_dir = args.out;
+    o.sets = args.sets;
+    o.checkpoint_every = args.checkpoint_every;
+    o.keep_checkpoints = static_cast<int>(args.keep_checkpoints);
+    o.progress = isatty(STDOUT_FILENO);
+    o.arguments = all;
+    installInterruptHandlers();
+    return startRun(o, registry, std::cout, std::cerr);
+  }
+  if (cmd == "resume") {
+    if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);
+    if (args.positional.size() != 1) return usage("resume needs exactly one run DIR");
+    installInterruptHandlers();
+    return resumeRun(args.positional[0], args.episodes, isatty(STDOUT_FILENO), registry, std::cout,
+                     std::cerr);
+  }
+  return usage("unknown command '" + cmd + "'");
+}

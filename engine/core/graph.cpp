@@ -1,0 +1,216 @@
+#include "engine/core/graph.h"
+
+#include <algorithm>
+
+#include "engine/core/link_check.h"
+
+namespace skygraph {
+
+bool splitPortLabel(std::string_view label, std::string& node, std::string& port) {
+  const auto dot = label.rfind('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == label.size()) return false;
+  node = std::string(label.substr(0, dot));
+  port = std::string(label.substr(dot + 1));
+  return true;
+}
+
+bool isValidNodeId(std::string_view id) {
+  if (id.empty() || id.size() > 200 || id.front() == '/' || id.back() == '/') return false;
+  for (char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '/';
+    if (!ok) return false;
+  }
+  return id.find("//") == std::string_view::npos;
+}
+
+Graph::Graph(const NodeRegistry& registry, std::uint64_t seed) : registry_(registry), seed_(seed) {}
+
+Graph::~Graph() {
+  // Unlink first so that no port points into a module already destroyed.
+  for (auto it = links_.rbegin(); it != links_.rend(); ++it) PortBase::unlink(*it->from, *it->to);
+  links_.clear();
+}
+
+void Graph::reseed(std::uint64_t seed) {
+  seed_ = seed;
+  for (auto& m : modules_) m->rng_ = Rng::forModule(seed_, m->id());
+}
+
+Module& Graph::add(std::unique_ptr<Module> module, const std::string& id) {
+  module->id_ = id;
+  module->graph_ = this;
+  module->rng_ = Rng::forModule(seed_, id);
+  modules_.push_back(std::move(module));
+  return *modules_.back();
+}
+
+Module* Graph::find(std::string_view id) const {
+  for (const auto& m : modules_)
+    if (m->id() == id) return m.get();
+  return nullptr;
+}
+
+void Graph::remove(std::string_view id) {
+  Module* m = find(id);
+  if (!m) return;
+  for (auto it = links_.begin(); it != links_.end();) {
+    if (&it->from->owner() == m || &it->to->owner() == m) {
+      PortBase::unlink(*it->from, *it->to);
+      it = links_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  std::erase_if(modules_, [m](const auto& p) { return p.get() == m; });
+}
+
+PortBase* Graph::findPort(std::string_view label) const {
+  std::string node, port;
+  if (!splitPortLabel(label, node, port)) return nullptr;
+  Module* m = find(node);
+  return m ? m->port(port) : nullptr;
+}
+
+std::optional<std::string> Graph::connect(PortBase& from, PortBase& to) {
+  for (const Link& l : links_)
+    if (l.from == &from && l.to == &to)
+      return "'" + from.label() + "' and '" + to.label() + "' are already linked";
+  LinkEnd f{from.label(), &from.spec(), static_cast<int>(from.peers().size())};
+  LinkEnd t{to.label(), &to.spec(), static_cast<int>(to.peers().size())};
+  if (auto err = checkLink(f, t)) return err;
+  PortBase::link(from, to);
+  links_.push_back({&from, &to});
+  return std::nullopt;
+}
+
+std::optional<std::string> Graph::connect(std::string_view from, std::string_view to) {
+  PortBase* f = findPort(from);
+  if (!f) return "no port '" + std::string(from) + "'";
+  PortBase* t = findPort(to);
+  if (!t) return "no port '" + std::string(to) + "'";
+  return connect(*f, *t);
+}
+
+bool Graph::disconnect(std::string_view from, std::string_view to) {
+  PortBase* f = findPort(from);
+  PortBase* t = findPort(to);
+  for (auto it = links_.begin(); it != links_.end(); ++it) {
+    if (it->from == f && it->to == t) {
+      PortBase::unlink(*f, *t);
+      links_.erase(it);
+      return true;
+    }
+  }
+  return false;
+}
+
+void Graph::post(StructureChange change) {
+  std::lock_guard lock(pending_mutex_);
+  pending_.push_back(std::move(change));
+}
+
+bool Graph::hasPending() const {
+  std::lock_guard lock(pending_mutex_);
+  return !pending_.empty();
+}
+
+void Graph::applyPending() {
+  std::vector<StructureChange> changes;
+  {
+    std::lock_guard lock(pending_mutex_);
+    changes.swap(pending_);
+  }
+  for (const auto& c : changes) apply(c);
+}
+
+namespace {
+
+Json changeEvent(const StructureChange& c) {
+  return std::visit(
+      [](const auto& x) -> Json {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, AddModule>)
+          return {{"type", "add_module"}, {"id", x.id}, {"node_type", x.type}, {"params", x.params}};
+        else if constexpr (std::is_same_v<X, RemoveModule>)
+          return {{"type", "remove_module"}, {"id", x.id}};
+        else if constexpr (std::is_same_v<X, Connect>)
+          return {{"type", "connect"}, {"from", x.from}, {"to", x.to}};
+        else
+          return {{"type", "disconnect"}, {"from", x.from}, {"to", x.to}};
+      },
+      c);
+}
+
+}  // namespace
+
+std::optional<std::string> Graph::apply(const StructureChange& change) {
+  std::optional<std::string> err = std::visit(
+      [this](const auto& x) -> std::optional<std::string> {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, AddModule>) {
+          if (!isValidNodeId(x.id)) return "invalid node id '" + x.id + "'";
+          if (find(x.id)) return "a node with id '" + x.id + "' exists already";
+          auto m = registry_.create(x.type);
+          if (!m) return "unknown node type '" + x.type + "'";
+          if (!x.params.is_object()) return "params of '" + x.id + "' must be an object";
+          for (const auto& [name, value] : x.params.items()) {
+            ParamBase* p = m->param(name);
+            if (!p) return "node '" + x.id + "' (" + x.type + ") has no parameter '" + name + "'";
+            if (auto e = p->set(value)) return "node '" + x.id + "': parameter '" + name + "': " + *e;
+          }
+          for (ParamBase* p : m->params())
+            if (p->spec().limits.required && !p->isSet())
+              return "node '" + x.id + "': missing required parameter '" + p->name() + "'";
+          for (const auto& pr : m->configure())
+            return "node '" + x.id + "'" + (pr.param.empty() ? "" : ": parameter '" + pr.param + "'") +
+                   ": " + pr.message;
+          Module& added = add(std::move(m), x.id);
+          added.reset();
+          return std::nullopt;
+        } else if constexpr (std::is_same_v<X, RemoveModule>) {
+          if (!find(x.id)) return "no node '" + x.id + "' to remove";
+          remove(x.id);
+          return std::nullopt;
+        } else if constexpr (std::is_same_v<X, Connect>) {
+          return connect(x.from, x.to);
+        } else {
+          if (!disconnect(x.from, x.to)) return "no link '" + x.from + "' -> '" + x.to + "'";
+          return std::nullopt;
+        }
+      },
+      change);
+  Json ev = changeEvent(change);
+  if (err) {
+    ev["refused"] = *err;
+  }
+  publish(std::move(ev));
+  return err;
+}
+
+void Graph::addListener(GraphListener* l) { listeners_.push_back(l); }
+void Graph::removeListener(GraphListener* l) { std::erase(listeners_, l); }
+
+void Graph::publish(Json event) {
+  event["episode"] = episode_;
+  event["step"] = step_;
+  for (GraphListener* l : listeners_) l->onGraphEvent(event);
+}
+
+void Graph::publishWarning(const Module& m, const std::string& message) {
+  publish({{"type", "warning"}, {"module", m.id()}, {"message", message}});
+}
+
+Json Graph::structure() const {
+  Json nodes = Json::array();
+  for (const auto& m : modules_) {
+    Json params = Json::object();
+    for (ParamBase* p : m->params()) params[p->name()] = p->value();
+    nodes.push_back({{"id", m->id()}, {"type", m->typeName()}, {"params", std::move(params)}});
+  }
+  Json links = Json::array();
+  for (const Link& l : links_) links.push_back({{"from", l.from->label()}, {"to", l.to->label()}});
+  return {{"nodes", std::move(nodes)}, {"links", std::move(links)}};
+}
+
+}  // namespace skygraph

@@ -1,0 +1,117 @@
+// A running graph: module instances, their links, and the structure changes made while it runs.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "engine/core/json_value.h"
+#include "engine/core/module.h"
+#include "engine/core/registry.h"
+
+namespace skygraph {
+
+struct Link {
+  PortBase* from = nullptr;
+  PortBase* to = nullptr;
+};
+
+// Structure changes; posted from any thread (the canvas, an LS module), applied at safe points.
+struct AddModule {
+  std::string id;
+  std::string type;
+  Json params = Json::object();
+};
+struct RemoveModule {
+  std::string id;
+};
+struct Connect {
+  std::string from;  // "node.port"
+  std::string to;
+};
+struct Disconnect {
+  std::string from;
+  std::string to;
+};
+using StructureChange = std::variant<AddModule, RemoveModule, Connect, Disconnect>;
+
+// Receives what the graph publishes: structure changes (applied or refused) and warnings.
+// Each event is a JSON object with at least "type"; the runner writes them to events.jsonl.
+class GraphListener {
+ public:
+  virtual ~GraphListener() = default;
+  virtual void onGraphEvent(const Json& event) = 0;
+};
+
+class Graph {
+ public:
+  explicit Graph(const NodeRegistry& registry, std::uint64_t seed = 1);
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  const NodeRegistry& registry() const { return registry_; }
+  std::uint64_t seed() const { return seed_; }
+  // Gives every module the stream of `seed` (before a run starts).
+  void reseed(std::uint64_t seed);
+
+  // Takes a module made by the registry, gives it its id and its random stream.
+  Module& add(std::unique_ptr<Module> module, const std::string& id);
+  Module* find(std::string_view id) const;
+  const std::vector<std::unique_ptr<Module>>& modules() const { return modules_; }
+  void remove(std::string_view id);
+
+  PortBase* findPort(std::string_view label) const;  // "node.port"
+  std::optional<std::string> connect(PortBase& from, PortBase& to);
+  std::optional<std::string> connect(std::string_view from, std::string_view to);
+  bool disconnect(std::string_view from, std::string_view to);
+  const std::vector<Link>& links() const { return links_; }
+
+  // Structure while running: post() is thread-safe; applyPending() runs at safe points on the
+  // engine's thread and publishes an event per change.
+  void post(StructureChange change);
+  void applyPending();
+  bool hasPending() const;
+  // One change, checked like a graph file: a bad one is refused with a reason, never half-made.
+  std::optional<std::string> apply(const StructureChange& change);
+
+  void addListener(GraphListener* l);
+  void removeListener(GraphListener* l);
+  void publish(Json event);
+  void publishWarning(const Module& m, const std::string& message);
+
+  // Where the run loop stands, stamped on published events.
+  void setClock(long episode, long step) {
+    episode_ = episode;
+    step_ = step;
+  }
+  long episode() const { return episode_; }
+
+  // The structure as plain data, for checkpoints: nodes with their parameter values, and links.
+  Json structure() const;
+
+ private:
+  const NodeRegistry& registry_;
+  std::uint64_t seed_;
+  std::vector<std::unique_ptr<Module>> modules_;
+  std::vector<Link> links_;
+  std::vector<GraphListener*> listeners_;
+  mutable std::mutex pending_mutex_;
+  std::vector<StructureChange> pending_;
+  long episode_ = 0;
+  long step_ = 0;
+};
+
+// "node.port" -> ("node", "port"); node ids may contain '/', port names may not contain '.'.
+bool splitPortLabel(std::string_view label, std::string& node, std::string& port);
+
+// Ids are what the canvas, files and events name a node by: letters, digits, '_', '-', and '/'
+// between the levels of composites.
+bool isValidNodeId(std::string_view id);
+
+}  // namespace skygraph

@@ -1,0 +1,4 @@
+add_library(skygraph_sims
+  chain_walk/chain_walk.cpp
+)
+target_link_libraries(skygraph_sims PUBLIC skygraph_engine)
