@@ -138,52 +138,58 @@ class MultiInPort final : public PortBase {
   std::vector<const OutPort<T>*> sources_;
 };
 
+// Names a slot's handler at compile time, so that the call from a signal inlines it:
+//   Slot<StepInfo> step{this, "step", handler<&Learner::onStep>, "..."};
+template <auto F>
+struct Handler {};
+template <auto F>
+inline constexpr Handler<F> handler{};
+
+template <class F>
+struct HandlerClass;
+template <class M, class... A>
+struct HandlerClass<void (M::*)(A...)> {
+  using type = M;
+};
+
 class SlotBase : public PortBase {
  public:
   using PortBase::PortBase;
   // Type-erased on the payload so that a trigger slot can take any signal.
+  using Invoke = void (*)(SlotBase*, const void*);
   void invoke(const void* payload) { invoke_(this, payload); }
+  Invoke invoker() const { return invoke_; }
 
  protected:
-  void (*invoke_)(SlotBase*, const void*) = nullptr;
+  Invoke invoke_ = nullptr;
 };
 
 template <class P>
 class Slot final : public SlotBase {
  public:
-  template <class M>
-  Slot(M* owner, std::string name, void (M::*handler)(const P&), std::string help)
+  // The handler is void M::f(const P&).
+  template <auto F>
+  Slot(Module* owner, std::string name, Handler<F>, std::string help)
       : SlotBase(owner, PortKind::EventIn, typeOf<P>(), std::move(name), std::move(help),
-                 kUnlimitedLinks, false),
-        handler_(static_cast<Handler>(handler)) {
+                 kUnlimitedLinks, false) {
+    using M = typename HandlerClass<decltype(F)>::type;
     invoke_ = [](SlotBase* s, const void* p) {
-      auto* self = static_cast<Slot*>(s);
-      (self->owner_->*(self->handler_))(*static_cast<const P*>(p));
+      (static_cast<M&>(s->owner()).*F)(*static_cast<const P*>(p));
     };
   }
-
- private:
-  using Handler = void (Module::*)(const P&);
-  Handler handler_;
 };
 
 template <>
 class Slot<Trigger> final : public SlotBase {
  public:
-  template <class M>
-  Slot(M* owner, std::string name, void (M::*handler)(), std::string help)
+  // The handler is void M::f(): a trigger ignores the payload of whatever signal reaches it.
+  template <auto F>
+  Slot(Module* owner, std::string name, Handler<F>, std::string help)
       : SlotBase(owner, PortKind::EventIn, typeOf<Trigger>(), std::move(name), std::move(help),
-                 kUnlimitedLinks, false),
-        handler_(static_cast<Handler>(handler)) {
-    invoke_ = [](SlotBase* s, const void*) {
-      auto* self = static_cast<Slot*>(s);
-      (self->owner_->*(self->handler_))();
-    };
+                 kUnlimitedLinks, false) {
+    using M = typename HandlerClass<decltype(F)>::type;
+    invoke_ = [](SlotBase* s, const void*) { (static_cast<M&>(s->owner()).*F)(); };
   }
-
- private:
-  using Handler = void (Module::*)();
-  Handler handler_;
 };
 
 class SignalBase : public PortBase {
@@ -191,14 +197,29 @@ class SignalBase : public PortBase {
   using PortBase::PortBase;
 
  protected:
-  void onLink(PortBase& peer) override { targets_.push_back(static_cast<SlotBase*>(&peer)); }
-  void onUnlink(PortBase& peer) override { std::erase(targets_, static_cast<SlotBase*>(&peer)); }
+  void onLink(PortBase& peer) override {
+    auto* slot = static_cast<SlotBase*>(&peer);
+    targets_.push_back({slot->invoker(), slot});
+  }
+  void onUnlink(PortBase& peer) override {
+    std::erase_if(targets_, [&](const Target& t) { return t.slot == &peer; });
+  }
   void emitErased(const void* payload) const {
-    for (SlotBase* t : targets_) t->invoke(payload);
+    // The single-link case, the common one, skips the loop's bounds loads.
+    if (targets_.size() == 1) {
+      const Target& t = targets_.front();
+      t.invoke(t.slot, payload);
+      return;
+    }
+    for (const Target& t : targets_) t.invoke(t.slot, payload);
   }
 
  private:
-  std::vector<SlotBase*> targets_;
+  struct Target {
+    SlotBase::Invoke invoke;
+    SlotBase* slot;
+  };
+  std::vector<Target> targets_;
 };
 
 template <class P>

@@ -34,10 +34,10 @@ class EpisodeLoop final : public Module {
   Signal<EpisodeInfo> episode_start{this, "episode_start", "An episode begins."};
   Signal<StepInfo> control_step{this, "control_step", "One control step of length dt."};
   Signal<EpisodeResult> episode_end{this, "episode_end", "The episode ended, with its result."};
-  Slot<double> reward{this, "reward", &EpisodeLoop::onReward, "A reward, added to the return."};
-  Slot<EpisodeEnd> end_episode{this, "end_episode", &EpisodeLoop::onEndEpisode,
+  Slot<double> reward{this, "reward", handler<&EpisodeLoop::onReward>, "A reward, added to the return."};
+  Slot<EpisodeEnd> end_episode{this, "end_episode", handler<&EpisodeLoop::onEndEpisode>,
                                "Ends the episode after the current control step."};
-  Slot<Trigger> action{this, "action", &EpisodeLoop::onAction,
+  Slot<Trigger> action{this, "action", handler<&EpisodeLoop::onAction>,
                        "Counts an action (link the signal that starts each action)."};
   OutPort<double> time{this, "time", &time_, "Simulated time since the episode started (s)."};
   OutPort<int> episode{this, "episode", &episode_, "The current episode number, from 0."};

@@ -30,9 +30,9 @@ class TabularQ final : public Module {
   Param<double> initial_q{this, "initial_q", 0.0, "Initial value of every Q(s, a)."};
 
   InPort<int> state{this, "state", "The current discrete state."};
-  Slot<StepInfo> step{this, "step", &TabularQ::onStep, "Learn from the last action, act again."};
-  Slot<double> reward{this, "reward", &TabularQ::onReward, "A reward for the current action."};
-  Slot<EpisodeResult> episode_end{this, "episode_end", &TabularQ::onEpisodeEnd,
+  Slot<StepInfo> step{this, "step", handler<&TabularQ::onStep>, "Learn from the last action, act again."};
+  Slot<double> reward{this, "reward", handler<&TabularQ::onReward>, "A reward for the current action."};
+  Slot<EpisodeResult> episode_end{this, "episode_end", handler<&TabularQ::onEpisodeEnd>,
                                   "Final update of the episode."};
   Signal<ActionIndex> action{this, "action", "The chosen action."};
   OutPort<Eigen::MatrixXd> q{this, "q", &q_, "The Q table, states x actions."};

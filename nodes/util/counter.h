@@ -11,8 +11,8 @@ class Counter final : public Module {
     return {"Counter", "util", "Counts the events that reach `tick`; `clear` sets it back to 0."};
   }
 
-  Slot<Trigger> tick{this, "tick", &Counter::onTick, "Adds one (takes any signal)."};
-  Slot<Trigger> clear{this, "clear", &Counter::onClear, "Sets the count to 0 (takes any signal)."};
+  Slot<Trigger> tick{this, "tick", handler<&Counter::onTick>, "Adds one (takes any signal)."};
+  Slot<Trigger> clear{this, "clear", handler<&Counter::onClear>, "Sets the count to 0 (takes any signal)."};
   OutPort<int> count{this, "count", &count_, "Events counted."};
 
   void reset() override { count_ = 0; }

@@ -15,7 +15,7 @@ class MTest final : public Module {
   }
 
   Param<int> n2{this, "n2", 1, "Repetitions of the update per step (N2).", {.min = 0}};
-  Slot<Trigger> step{this, "step", &MTest::onStep, "One Step() of figure 3.2."};
+  Slot<Trigger> step{this, "step", handler<&MTest::onStep>, "One Step() of figure 3.2."};
   OutPort<int> a{this, "a", &a_, "The accumulated value."};
 
   void reset() override { a_ = 1; }

@@ -15,7 +15,7 @@ class Repeater final : public Module {
   }
 
   Param<int> times{this, "times", 1, "How many `step` signals each `run` emits.", {.min = 0}};
-  Slot<Trigger> run{this, "run", &Repeater::onRun, "Starts a burst (takes any signal)."};
+  Slot<Trigger> run{this, "run", handler<&Repeater::onRun>, "Starts a burst (takes any signal)."};
   Signal<Trigger> step{this, "step", "Emitted `times` times per run."};
 
  private:

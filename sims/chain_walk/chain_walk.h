@@ -24,9 +24,9 @@ class ChainWalk final : public Module {
   Param<double> fail_reward{this, "fail_reward", -1.0, "Reward on reaching the left end."};
   Param<double> step_reward{this, "step_reward", -0.01, "Reward of every move."};
 
-  Slot<EpisodeInfo> episode_start{this, "episode_start", &ChainWalk::onEpisodeStart,
+  Slot<EpisodeInfo> episode_start{this, "episode_start", handler<&ChainWalk::onEpisodeStart>,
                                   "Puts the walker in the middle."};
-  Slot<ActionIndex> act{this, "act", &ChainWalk::onAct, "Moves left (0) or right (1)."};
+  Slot<ActionIndex> act{this, "act", handler<&ChainWalk::onAct>, "Moves left (0) or right (1)."};
   OutPort<int> state{this, "state", &state_, "The walker's position, 0 .. length-1."};
   Signal<double> reward{this, "reward", "The reward of each move."};
   Signal<EpisodeEnd> end{this, "end", "Sent when the walker reaches an end."};

@@ -1,0 +1,4 @@
+# Benchmarks print their figures; they are built with the tests but not run by ctest.
+add_executable(bench_comm bench_comm.cpp)
+target_link_libraries(bench_comm PRIVATE skygraph_nodes)
+target_compile_definitions(bench_comm PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,58 @@
+// Every graph under graphs/ validates, runs a few episodes, and resumes bit for bit.
+#include <gtest/gtest.h>
+
+#include "engine/file/graph_file.h"
+#include "tests/support/run_helpers.h"
+
+namespace skygraph {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> shippedGraphs() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(test::sourceDir() / "graphs"))
+    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "lib")
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class ShippedGraph : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(ShippedGraph, Validates) {
+  LoadResult r = loadGraphFile(GetParam(), test::registry());
+  EXPECT_TRUE(r.ok()) << formatProblems(r.problems);
+  EXPECT_FALSE(r.description.empty()) << "a shipped graph explains itself in \"description\"";
+}
+
+TEST_P(ShippedGraph, ResumedRunEqualsUninterruptedRun) {
+  const std::string name = GetParam().stem().string();
+  const fs::path whole = test::freshDir("shipped-whole-" + name);
+  const fs::path parts = test::freshDir("shipped-parts-" + name);
+  RunOptions o;
+  o.graph_file = GetParam();
+  o.episodes = 6;
+  o.out_dir = whole;
+  auto a = test::runGraph(o);
+  ASSERT_EQ(a.code, kExitOk) << a.err;
+  o.episodes = 3;
+  o.out_dir = parts;
+  auto b = test::runGraph(o);
+  ASSERT_EQ(b.code, kExitOk) << b.err;
+  auto c = test::resume(parts, 6);
+  ASSERT_EQ(c.code, kExitOk) << c.err;
+  EXPECT_EQ(test::csvWithoutWallTime(whole), test::csvWithoutWallTime(parts));
+}
+
+INSTANTIATE_TEST_SUITE_P(Graphs, ShippedGraph, ::testing::ValuesIn(shippedGraphs()),
+                         [](const auto& p) {
+                           std::string s = p.param.parent_path().filename().string() + "_" +
+                                           p.param.stem().string();
+                           for (char& ch : s)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+}  // namespace
+}  // namespace skygraph
