@@ -47,20 +47,20 @@ std::optional<std::string> fromJson(const Json& j, int& out) {
   if (j.is_number_float()) {
     const double v = j.get<double>();
     if (v != std::floor(v)) return "expected an integer, got " + describeJson(j);
-    if (std::fabs(v) > std::numeric_limits<int>::max()) return "integer out of range";
+    if (std::fabs(v) > std::numeric_limits<int>::max()) return j.dump() + " is too large for an integer";
     out = static_cast<int>(v);
     return std::nullopt;
   }
   if (j.is_number_unsigned()) {
     if (j.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-      return "integer out of range";
+      return j.dump() + " is too large for an integer (at most 2147483647)";
     out = static_cast<int>(j.get<std::uint64_t>());
     return std::nullopt;
   }
   if (!j.is_number_integer()) return "expected an integer, got " + describeJson(j);
   const auto v = j.get<std::int64_t>();
   if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-    return "integer out of range";
+    return j.dump() + " is too large for an integer (-2147483648 to 2147483647)";
   out = static_cast<int>(v);
   return std::nullopt;
 }

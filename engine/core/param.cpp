@@ -1,13 +1,17 @@
 #include "engine/core/param.h"
 
+#include <charconv>
+
 #include "engine/core/module.h"
 
 namespace skygraph {
 namespace {
 
+// Shortest form that reads back exactly: 1 rather than 1.0, 1e-09 rather than 1.0000000000000001e-09.
 std::string numberText(double v) {
-  Json j(v);
-  return j.dump();
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace

@@ -24,9 +24,26 @@ bool migrateGraphDocument(Json& doc, int version, std::string& why) {
   return true;
 }
 
-namespace {
-
 namespace fs = std::filesystem;
+
+std::string readGraphSource(const fs::path& path, const JsonLimits& limits, std::string& text) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "cannot read the file: it does not exist";
+  if (!fs::is_regular_file(path, ec)) return "cannot read the file: it is not a regular file";
+  const auto size = fs::file_size(path, ec);
+  if (ec) return "cannot read the file: " + ec.message();
+  if (size > limits.max_bytes)
+    return "file too large (" + std::to_string(size) + " bytes; the limit is " +
+           std::to_string(limits.max_bytes) + ")";
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in && !in.eof()) return "cannot read the file";
+  text = ss.str();
+  return {};
+}
+
+namespace {
 
 struct SourceFile {
   std::string label;
@@ -53,6 +70,7 @@ struct ScopeEntry {
   Module* module = nullptr;
   std::string composite;                              // type name, for composite instances
   std::map<std::string, std::vector<PortBase*>> exports;  // exported port -> inner ports
+  std::set<std::string> broken_exports;  // their inner ports had problems, reported already
 };
 using Scope = std::map<std::string, ScopeEntry>;
 
@@ -164,6 +182,14 @@ class Loader {
       return nullptr;
     }
     std::string why;
+    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= 1000u
+                                             : v.get<std::int64_t>() <= 1000;
+    if (!fits) {
+      problemAt(f, "/skygraph", "unknown format version " + v.dump() +
+                                    " (this build reads versions 1 to " +
+                                    std::to_string(kGraphFormatVersion) + ")");
+      return nullptr;
+    }
     if (!migrateGraphDocument(f.src.value, v.get<int>(), why)) {
       problemAt(f, "/skygraph", why);
       return nullptr;
@@ -294,7 +320,12 @@ class Loader {
         }
       } else if (def.is_string()) {
         const SourceFile* lib = loadLibrary(f, def.get<std::string>(), p);
-        if (lib && !composites_.count(name))
+        // Asked of the file itself: a composite it defines may have failed for its own reasons.
+        auto defines = [&](const Json& lib_doc) {
+          return lib_doc.contains("composites") && lib_doc["composites"].is_object() &&
+                 lib_doc["composites"].contains(name);
+        };
+        if (lib && !defines(lib->src.value))
           problemAt(f, p, "library '" + def.get<std::string>() + "' defines no composite '" +
                               name + "'");
       } else {
@@ -318,8 +349,9 @@ class Loader {
       return nullptr;
     }
     std::string text;
-    if (!readFile(path, text)) {
-      problemAt(from, pointer, "cannot read library file '" + path.string() + "'");
+    const std::string read_error = readFile(path, text);
+    if (!read_error.empty()) {
+      problemAt(from, pointer, "library file '" + path.string() + "': " + read_error);
       return nullptr;
     }
     SourceFile* lib = parseFile(text, path.string(), path.parent_path(), from.depth + 1, false);
@@ -330,21 +362,8 @@ class Loader {
     return lib;
   }
 
-  bool readFile(const fs::path& path, std::string& text) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) return false;
-    const auto size = fs::file_size(path, ec);
-    if (ec) return false;
-    if (size > options_.limits.max_bytes) {
-      // Let the parser report it with the limit.
-      text.assign(options_.limits.max_bytes + 1, ' ');
-      return true;
-    }
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-    return static_cast<bool>(in) || in.eof();
+  std::string readFile(const fs::path& path, std::string& text) {
+    return readGraphSource(path, options_.limits, text);
   }
 
   Json resolveValue(const Json& value, const ParamScope& scope, const SourceFile& f,
@@ -405,6 +424,7 @@ class Loader {
       return;
     }
     const std::string id = node["id"];
+    const std::string full_id = prefix + id;
     if (!isValidLocalId(id)) {
       problemAt(f, p + "/id", "invalid node id '" + id + "' (use letters, digits, '_' and '-')");
       return;
@@ -415,17 +435,16 @@ class Loader {
     }
     ScopeEntry& entry = scope[id];
     if (!node.contains("type") || !node["type"].is_string()) {
-      problemAt(f, p, "node '" + id + "' has no \"type\" string");
+      problemAt(f, p, "node '" + full_id + "' has no \"type\" string");
       return;
     }
     const std::string type = node["type"];
     const Json no_params = Json::object();
     const Json& node_params = node.contains("params") ? node["params"] : no_params;
     if (!node_params.is_object()) {
-      problemAt(f, p + "/params", "params of node '" + id + "' must be an object");
+      problemAt(f, p + "/params", "params of node '" + full_id + "' must be an object");
       return;
     }
-    const std::string full_id = prefix + id;
 
     if (auto c = composites_.find(type); c != composites_.end()) {
       entry.composite = type;
@@ -437,7 +456,7 @@ class Loader {
       std::vector<std::string> names;
       for (const auto& t : registry_.all()) names.push_back(t.info.name);
       for (const auto& [n, d] : composites_) names.push_back(n);
-      problemAt(f, p + "/type", "node '" + id + "': unknown node type '" + type + "'" +
+      problemAt(f, p + "/type", "node '" + full_id + "': unknown node type '" + type + "'" +
                                     didYouMean(type, names));
       return;
     }
@@ -469,7 +488,7 @@ class Loader {
       }
     }
     for (ParamBase* q : m->params()) {
-      if (q->spec().limits.required && !q->isSet()) {
+      if (q->spec().limits.required && !q->isSet() && !node_params.contains(q->name())) {
         problemAt(f, p, who + ": missing required parameter '" + q->name() + "' (" +
                             q->spec().type->name + ": " + q->spec().help + ")");
         params_ok = false;
@@ -559,11 +578,16 @@ class Loader {
         continue;
       }
       std::vector<PortBase*> ports;
+      bool broken = false;
       for (const auto& [label, lp] : targets) {
         auto resolved = resolvePort(df, lp, label, inner_scope);
+        broken = broken || resolved.empty();
         ports.insert(ports.end(), resolved.begin(), resolved.end());
       }
-      if (ports.empty()) continue;
+      if (broken) {
+        entry.broken_exports.insert(name);
+        continue;
+      }
       const bool source = isSource(ports.front());
       bool mixed = false;
       for (PortBase* q : ports) mixed = mixed || isSource(q) != source;
@@ -610,12 +634,13 @@ class Loader {
     }
     if (!e.composite.empty()) {
       auto x = e.exports.find(port);
+      if (e.broken_exports.count(port)) return {};
       if (x == e.exports.end()) {
         std::vector<std::string> names;
         for (const auto& [n, v] : e.exports) names.push_back(n);
         problemAt(f, pointer, "composite node '" + node + "' (" + e.composite +
-                                  ") exports no port '" + port + "' (it exports: " +
-                                  joinNames(names) + ")");
+                                  ") exports no port '" + port + "'" + didYouMean(port, names) +
+                                  " (it exports: " + joinNames(names) + ")");
         return {};
       }
       return x->second;
@@ -632,6 +657,8 @@ class Loader {
     checkKeys(f, p, {"from", "to", "comment"});
     auto from = resolvePort(f, p + "/from", link["from"], scope);
     auto to = resolvePort(f, p + "/to", link["to"], scope);
+    // A refused link is one problem, not also the in-port it meant to feed.
+    for (PortBase* t : to) meant_links_.insert(t);
     if (from.empty() || to.empty()) return;
     if (from.size() > 1) {
       problemAt(f, p + "/from", "'" + link["from"].get<std::string>() +
@@ -646,7 +673,8 @@ class Loader {
   void checkRequiredLinks() {
     for (const auto& m : graph_->modules()) {
       for (PortBase* port : m->ports()) {
-        if (port->kind() != PortKind::DataIn || !port->spec().required || !port->peers().empty())
+        if (port->kind() != PortKind::DataIn || !port->spec().required ||
+            !port->peers().empty() || meant_links_.count(port))
           continue;
         auto place = node_places_.find(m.get());
         const SourceFile* f = place == node_places_.end() ? nullptr : place->second.first;
@@ -658,13 +686,18 @@ class Loader {
   }
 
   void checkLoop(const SourceFile& f) {
-    int loops = 0;
-    for (const auto& m : graph_->modules()) loops += m->typeName() == EpisodeLoop::info().name;
-    if (loops == 0 && result_.problems.empty())
+    std::vector<const Module*> loops;
+    for (const auto& m : graph_->modules())
+      if (m->typeName() == EpisodeLoop::info().name) loops.push_back(m.get());
+    if (loops.empty() && result_.problems.empty())
       problemAt(f, f.src.value.contains("nodes") ? "/nodes" : "",
                 "the graph has no EpisodeLoop node: nothing would drive the run");
-    if (loops > 1) problemAt(f, "/nodes", "the graph has " + std::to_string(loops) +
-                                              " EpisodeLoop nodes; it must have exactly one");
+    for (size_t i = 1; i < loops.size(); ++i) {
+      const auto& place = node_places_.at(loops[i]);
+      problemAt(*place.first, place.second,
+                "node '" + loops[i]->id() + "' is a second EpisodeLoop (the first is '" +
+                    loops[0]->id() + "'); a graph has exactly one");
+    }
   }
 
   Json freeze(const Json& doc, const ParamScope& graph_params) {
@@ -696,6 +729,7 @@ class Loader {
   std::map<std::string, CompositeDef> composites_;
   std::map<std::string, const Json*> used_composites_;
   std::set<const Json*> checked_defs_;
+  std::set<const PortBase*> meant_links_;
   std::map<const Module*, std::pair<const SourceFile*, std::string>> node_places_;
   std::unique_ptr<Graph> graph_;
 };
@@ -712,29 +746,14 @@ LoadResult loadGraphText(const std::string& text, const std::string& label,
 
 LoadResult loadGraphFile(const std::filesystem::path& file, const NodeRegistry& registry,
                          const LoadOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
+  std::string text;
+  const std::string error = readGraphSource(file, options.limits, text);
+  if (!error.empty()) {
     LoadResult r;
-    r.problems.push_back({file.string(), {}, "cannot read the graph file (no such file)"});
+    r.problems.push_back({file.string(), {}, error});
     return r;
   }
-  const auto size = std::filesystem::file_size(file, ec);
-  if (!ec && size > options.limits.max_bytes) {
-    LoadResult r;
-    r.problems.push_back({file.string(), {1, 1},
-                          "file too large (" + std::to_string(size) + " bytes; the limit is " +
-                              std::to_string(options.limits.max_bytes) + ")"});
-    return r;
-  }
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) {
-    LoadResult r;
-    r.problems.push_back({file.string(), {}, "cannot read the graph file"});
-    return r;
-  }
-  return loadGraphText(ss.str(), file.string(), file.parent_path(), registry, options);
+  return loadGraphText(text, file.string(), file.parent_path(), registry, options);
 }
 
 }  // namespace skygraph

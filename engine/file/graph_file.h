@@ -54,6 +54,10 @@ LoadResult loadGraphText(const std::string& text, const std::string& label,
                          const std::filesystem::path& dir, const NodeRegistry& registry,
                          const LoadOptions& options = {});
 
+// Reads a graph or library file within the size limit; returns an error text, or empty.
+std::string readGraphSource(const std::filesystem::path& path, const JsonLimits& limits,
+                            std::string& text);
+
 // Brings an older format's document up to kGraphFormatVersion; each step is one function.
 // Returns false (and says why) for a version this build cannot read.
 bool migrateGraphDocument(Json& doc, int version, std::string& why);

@@ -41,6 +41,11 @@ class Reader {
       : text_(text), limits_(limits), out_(out) {}
 
   void parseDocument() {
+    // Editors on some systems start UTF-8 files with a byte order mark; it carries no meaning.
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") {
+      i_ = 3;
+      line_start_ = 3;
+    }
     skipSpace();
     out_.value = parseValue("", 0);
     skipSpace();
@@ -80,7 +85,7 @@ class Reader {
   }
 
   Json parseValue(const std::string& pointer, int depth) {
-    if (depth > limits_.max_depth)
+    if (depth >= limits_.max_depth)
       fail("nested too deep (more than " + std::to_string(limits_.max_depth) + " levels)");
     if (atEnd()) fail("unexpected end of file, expected a value");
     out_.positions[pointer] = pos();
@@ -201,10 +206,13 @@ class Reader {
   }
 
   std::string parseString() {
+    const SourcePos start = pos();
     advance();  // opening quote
     std::string s;
     for (;;) {
-      if (atEnd()) fail("unexpected end of file inside a string");
+      const bool line_end = !atEnd() && (peek() == '\n' || peek() == '\r');
+      if (atEnd() || line_end)
+        throw Failure{start, "unterminated string (a string must end with '\"' on its own line)"};
       const char c = peek();
       if (c == '"') {
         advance();
@@ -216,8 +224,9 @@ class Reader {
         advance();
         continue;
       }
+      const SourcePos escape = pos();
       advance();
-      if (atEnd()) fail("unexpected end of file in an escape");
+      if (atEnd()) throw Failure{start, "unterminated string"};
       const char e = peek();
       advance();
       switch (e) {
@@ -242,7 +251,7 @@ class Reader {
           appendUtf8(s, cp);
           break;
         }
-        default: fail(std::string("unknown escape '\\") + e + "'");
+        default: throw Failure{escape, std::string("unknown escape '\\") + e + "'"};
       }
     }
   }

@@ -134,7 +134,7 @@ TEST_F(LoopTest, BadStructureChangeIsRefusedWithAReasonAndChangesNothing) {
   ASSERT_EQ(events.size(), 5u);
   EXPECT_EQ(events[0]["refused"], "unknown node type 'NoSuchType'");
   EXPECT_EQ(events[1]["refused"],
-            "node 'q': parameter 'alpha': 3.0 is out of range: must be in [0.0, 1.0]");
+            "node 'q': parameter 'alpha': 3 is out of range: must be in [0, 1]");
   EXPECT_EQ(events[2]["refused"], "node 'q2': missing required parameter 'states'");
   EXPECT_NE(events[3]["refused"].get<std::string>().find("not to a slot"), std::string::npos);
   EXPECT_EQ(events[4]["refused"], "no node 'ghost' to remove");

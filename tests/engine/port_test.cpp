@@ -212,7 +212,7 @@ TEST(Param, SetChecksTypeAndRangeAndKeepsTheOldValueOnError) {
   ParamBase* alpha = m->param("alpha");
   EXPECT_EQ(alpha->set(Json(0.5)), std::nullopt);
   EXPECT_EQ(alpha->value(), Json(0.5));
-  EXPECT_EQ(*alpha->set(Json(1.5)), "1.5 is out of range: must be in [0.0, 1.0]");
+  EXPECT_EQ(*alpha->set(Json(1.5)), "1.5 is out of range: must be in [0, 1]");
   EXPECT_EQ(*alpha->set(Json("fast")), "expected a real number, got the string \"fast\"");
   EXPECT_EQ(alpha->value(), Json(0.5));
   ParamBase* states = m->param("states");

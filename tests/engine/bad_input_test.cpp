@@ -1,0 +1,413 @@
+// Bad input: every graph file in tests/engine/bad_graphs/ must be refused with the exact problem
+// (file:line:column: message) listed here, and the command line must refuse bad arguments.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/file/graph_file.h"
+#include "tests/support/test_registry.h"
+
+namespace skygraph {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path badGraphsDir() { return test::sourceDir() / "tests" / "engine" / "bad_graphs"; }
+
+struct BadCase {
+  const char* file;     // in bad_graphs/
+  int line;             // where the expected problem is
+  int column;
+  const char* message;  // a part of its message; "{dir}" stands for the bad_graphs folder
+  int count = 1;        // how many problems the file gives in all
+  const char* in = "";  // the file the problem is in, when not `file` (relative to bad_graphs/)
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.file; }
+
+// Read off `skygraph-run validate` on each file.
+// loader fix still to be made (see the comment on each).
+const BadCase kCases[] = {
+    // Malformed JSON.
+    {"json_missing_comma.json", 5, 5, "malformed JSON: expected ',' or ']' in a list, found '{'"},
+    {"json_trailing_garbage.json", 5, 1,
+     "malformed JSON: unexpected text after the end of the JSON document"},
+    {"json_unterminated_string.json", 3, 11, "malformed JSON: unterminated string"},
+    {"json_unterminated_string_eof.json", 3, 11, "malformed JSON: unterminated string"},
+    {"json_bad_escape.json", 3, 15, "malformed JSON: unknown escape '\\q'"},
+    {"json_duplicate_key.json", 4, 3, "malformed JSON: duplicate key \"skygraph\""},
+    {"json_empty.json", 1, 1, "malformed JSON: unexpected end of file, expected a value"},
+    {"json_too_deep.json", 4, 72, "malformed JSON: nested too deep (more than 64 levels)"},
+    // The document.
+    {"not_object.json", 1, 1, "a graph file must be a JSON object"},
+    {"missing_version.json", 1, 1,
+     "missing \"skygraph\": the format version (this build writes 1)"},
+    {"version_not_integer.json", 2, 15,
+     "\"skygraph\" must be the format version as an integer, not the string \"1\""},
+    {"version_0.json", 2, 15, "unknown format version 0 (this build reads versions 1 to 1)"},
+    {"version_99.json", 2, 15, "unknown format version 99 (this build reads versions 1 to 1)"},
+    {"version_overflow.json", 2, 15, "unknown format version 4294967297"},
+    {"unknown_top_key.json", 3, 3,
+     "unknown key \"nodez\" (did you mean 'nodes'?) (allowed: skygraph, name, description, "
+     "params, nodes, links, composites, run, ui)"},
+    {"run_episodes_zero.json", 3, 23, "run.episodes must be an integer >= 1"},
+    {"run_seed_negative.json", 3, 35, "run.seed must be an integer >= 0"},
+    {"run_out_key.json", 3, 27, "unknown key \"out\" (allowed: episodes, seed)"},
+    // Nodes.
+    {"unknown_node_type.json", 5, 29,
+     "node 'count': unknown node type 'Countr' (did you mean 'Counter'?)"},
+    {"duplicate_node_id.json", 6, 12, "duplicate node id 'count'"},
+    {"invalid_node_id.json", 5, 12,
+     "invalid node id 'my counter!' (use letters, digits, '_' and '-')"},
+    {"no_episode_loop.json", 3, 12,
+     "the graph has no EpisodeLoop node: nothing would drive the run"},
+    {"two_episode_loops.json", 6, 5,
+     "node 'loop2' is a second EpisodeLoop (the first is 'loop'); a graph has exactly one"},
+    {"loop_never_ends.json", 4, 82,
+     "node 'loop' (EpisodeLoop): parameter 'max_steps': max_time and max_steps are both 0: an "
+     "episode that no module ends would never end"},
+    // Parameters.
+    {"missing_required_param.json", 6, 5,
+     "node 'learner' (TabularQ): missing required parameter 'states' (int: Number of discrete "
+     "states.)"},
+    {"param_wrong_type.json", 6, 64,
+     "node 'learner' (TabularQ): parameter 'states': expected an integer, got the string "
+     "\"seven\""},
+    {"param_int_overflow.json", 6, 64,
+     "node 'learner' (TabularQ): parameter 'states': 3000000000 is too large for an integer"},
+    {"param_out_of_range.json", 6, 76,
+     "node 'learner' (TabularQ): parameter 'alpha': 1.5 is out of range: must be in [0, 1]"},
+    {"unknown_param.json", 6, 67,
+     "node 'learner' (TabularQ) has no parameter 'alpah' (did you mean 'alpha'?)"},
+    {"undefined_param_ref.json", 7, 76,
+     "undefined graph parameter '$alhpa' (did you mean 'alpha'?)"},
+    // Links.
+    {"link_missing_node.json", 8, 41, "link to a missing node 'cuont' (did you mean 'count'?)"},
+    {"link_missing_port.json", 8, 41,
+     "node 'count' (Counter) has no port 'tik' (did you mean 'tick'?) (its ports: tick, clear, "
+     "count)"},
+    {"link_bad_from.json", 8, 14, "'loop' is not of the form \"node.port\""},
+    {"link_not_object.json", 8, 5,
+     "a link must be {\"from\": \"node.port\", \"to\": \"node.port\"}"},
+    {"type_mismatch.json", 8, 5,
+     "cannot link 'loop.time' (out real) to 'learner.state' (in int): types differ (real vs int)"},
+    {"inport_as_source.json", 10, 5,
+     "cannot link 'learner.state' (in int) to 'loop.episode' (out int): a link must start at an "
+     "out-port or a signal"},
+    {"signal_into_data_inport.json", 9, 5,
+     "cannot link 'walk.reward' (signal real) to 'learner.state' (in int): a signal links to a "
+     "slot, not to a data in-port"},
+    {"two_links_single_inport.json", 10, 5,
+     "cannot link 'loop.episode' (out int) to 'learner.state' (in int): 'learner.state' takes a "
+     "single link and already has one"},
+    {"unlinked_required_inport.json", 5, 5,
+     "node 'learner' (TabularQ): in-port 'state' (int) is not linked"},
+    // Composites and libraries.
+    {"composite_self_direct.json", 7, 33, "composite 'Loopy' includes itself (Loopy -> Loopy)"},
+    {"composite_self_indirect.json", 8, 37, "composite 'A' includes itself (A -> B -> A)"},
+    {"composite_unknown_param.json", 15, 49,
+     "node 'agent' (composite Agent) has no parameter 'alpah' (did you mean 'alpha'?)"},
+    {"composite_port_not_exported.json", 18, 14,
+     "composite node 'agent' (Agent) exports no port 'action' (it exports: state, step)"},
+    // One problem: not also "exports no port 'state' (it exports: none)" at the link.
+    {"composite_inner_error.json", 5, 37,
+     "node 'agent/q': unknown node type 'TabulrQ' (did you mean 'TabularQ'?)"},
+    {"library_missing_file.json", 3, 27,
+     "library file '{dir}/lib/no_such_library.json': cannot read the file: it does not exist"},
+    {"library_missing_composite.json", 3, 27,
+     "library 'lib/counters.json' defines no composite 'Agent'"},
+    // One problem: not also "library 'libNN.json' defines no composite 'Deep'" from each library
+    // of the chain and the graph file.
+    {"library_too_deep.json", 4, 26,
+     "library files nested too deep (more than 8 levels) at 'lib09.json'", 1,
+     "lib_chain/lib08.json"},
+    // Several problems at once (each is checked in SeveralProblemsAreAllReported).
+    {"several_problems.json", 3, 3, "unknown key \"nodez\" (did you mean 'nodes'?)", 7},
+};
+
+std::string replaceDir(std::string s) {
+  const std::string key = "{dir}";
+  const auto at = s.find(key);
+  if (at != std::string::npos) s.replace(at, key.size(), badGraphsDir().string());
+  return s;
+}
+
+bool samePath(const std::string& a, const fs::path& b) {
+  return fs::path(a).lexically_normal() == b.lexically_normal();
+}
+
+class BadGraph : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadGraph, GivesTheExpectedProblem) {
+  const BadCase& c = GetParam();
+  const fs::path file = badGraphsDir() / c.file;
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const fs::path in = std::string(c.in).empty() ? file : badGraphsDir() / c.in;
+  const std::string message = replaceDir(c.message);
+
+  const LoadResult r = loadGraphFile(file, test::registry());
+  EXPECT_FALSE(r.ok()) << "the graph was built";
+  EXPECT_EQ(r.graph, nullptr);
+  const std::string all = formatProblems(r.problems);
+
+  bool found = false;
+  for (const Problem& p : r.problems)
+    found = found || (samePath(p.file, in) && p.pos.line == c.line && p.pos.column == c.column &&
+                      p.message.find(message) != std::string::npos);
+  EXPECT_TRUE(found) << "expected " << in.string() << ":" << c.line << ":" << c.column << ": ..."
+                     << message << "...\ngot:\n"
+                     << all;
+  EXPECT_EQ(r.problems.size(), static_cast<size_t>(c.count)) << all;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadGraph, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<BadCase>& param_info) {
+                           std::string name = fs::path(param_info.param.file).stem().string();
+                           for (char& ch : name)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return name;
+                         });
+
+// Every file in bad_graphs/ is in the table: a file added without its expected problem fails.
+TEST(BadGraphTable, ListsEveryFile) {
+  std::vector<std::string> listed;
+  for (const BadCase& c : kCases) listed.emplace_back(c.file);
+  for (const auto& e : fs::directory_iterator(badGraphsDir())) {
+    if (!e.is_regular_file() || e.path().extension() != ".json") continue;
+    const std::string name = e.path().filename().string();
+    EXPECT_NE(std::find(listed.begin(), listed.end(), name), listed.end())
+        << name << " has no row in kCases";
+  }
+  EXPECT_GE(listed.size(), 30u);
+}
+
+TEST(BadGraphTable, SeveralProblemsAreAllReported) {
+  const fs::path file = badGraphsDir() / "several_problems.json";
+  const LoadResult r = loadGraphFile(file, test::registry());
+  EXPECT_FALSE(r.ok());
+  struct Expected {
+    int line, column;
+    const char* message;
+  };
+  const Expected expected[] = {
+      {3, 3, "unknown key \"nodez\" (did you mean 'nodes'?)"},
+      {5, 60, "node 'loop' (EpisodeLoop): parameter 'dt': -1 is out of range: must be >= 1e-09"},
+      {6, 60, "node 'walk' (ChainWalk): parameter 'slip': 2 is out of range: must be in [0, 1]"},
+      {7, 67, "node 'learner' (TabularQ) has no parameter 'alpah' (did you mean 'alpha'?)"},
+      {8, 29, "node 'extra': unknown node type 'Countr' (did you mean 'Counter'?)"},
+      {11, 41, "node 'learner' (TabularQ) has no port 'stepp' (did you mean 'step'?)"},
+      {13, 5,
+       "cannot link 'loop.time' (out real) to 'learner.state' (in int): types differ (real vs int)"},
+  };
+  ASSERT_EQ(r.problems.size(), std::size(expected)) << formatProblems(r.problems);
+  for (size_t i = 0; i < r.problems.size(); ++i) {
+    const Problem& p = r.problems[i];
+    EXPECT_TRUE(samePath(p.file, file)) << p.format();
+    EXPECT_EQ(p.pos.line, expected[i].line) << p.format();
+    EXPECT_EQ(p.pos.column, expected[i].column) << p.format();
+    EXPECT_NE(p.message.find(expected[i].message), std::string::npos) << p.format();
+  }
+}
+
+// Files above the size limit are made here rather than kept in the repository.
+void writeLargeGraph(const fs::path& p, size_t size) {
+  std::string text = "{\"skygraph\": 1}";
+  text.resize(size, ' ');
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+TEST(BadGraphFile, TooLarge) {
+  const fs::path dir = test::freshDir("bad-graph-too-large");
+  const fs::path file = dir / "huge.json";
+  const size_t limit = JsonLimits{}.max_bytes;
+  writeLargeGraph(file, limit + 100);
+  const LoadResult r = loadGraphFile(file, test::registry());
+  EXPECT_FALSE(r.ok());
+  ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+  EXPECT_EQ(r.problems[0].format(), file.string() + ": file too large (" +
+                                        std::to_string(limit + 100) + " bytes; the limit is " +
+                                        std::to_string(limit) + ")");
+  fs::remove_all(dir);
+}
+
+TEST(BadGraphFile, LibraryTooLarge) {
+  const fs::path dir = test::freshDir("bad-graph-library-too-large");
+  const size_t limit = JsonLimits{}.max_bytes;
+  writeLargeGraph(dir / "lib.json", limit + 100);
+  {
+    std::ofstream out(dir / "graph.json");
+    out << "{\"skygraph\": 1, \"composites\": {\"X\": \"lib.json\"},\n"
+           " \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}]}\n";
+  }
+  const LoadResult r = loadGraphFile(dir / "graph.json", test::registry());
+  EXPECT_FALSE(r.ok());
+  ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+  // Reported where the graph names the library.
+  EXPECT_EQ(r.problems[0].format(), (dir / "graph.json").string() + ":1:37: library file '" +
+                                        (dir / "lib.json").string() + "': file too large (" +
+                                        std::to_string(limit + 100) + " bytes; the limit is " +
+                                        std::to_string(limit) + ")");
+  fs::remove_all(dir);
+}
+
+// --- The command line -------------------------------------------------------------------------
+
+struct CliResult {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+CliResult runCli(const std::vector<std::string>& args) {
+  // ctest runs tests side by side: each gets its own folder.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string("bad-graph-cli-") + info->test_suite_name() + "-" + info->name();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
+  const fs::path dir = test::freshDir(name);
+  std::string cmd = quote(SKYGRAPH_RUN_BINARY);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " </dev/null >" + quote((dir / "out.txt").string()) + " 2>" +
+         quote((dir / "err.txt").string());
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  r.out = read(dir / "out.txt");
+  r.err = read(dir / "err.txt");
+  fs::remove_all(dir);
+  return r;
+}
+
+TEST(BadGraphCli, ValidateReportsPlaceAndMessage) {
+  const std::string file = (badGraphsDir() / "unknown_top_key.json").string();
+  const CliResult r = runCli({"validate", file});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ":3:3: unknown key \"nodez\" (did you mean 'nodes'?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("1 problem in " + file), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(BadGraphCli, ValidateReportsMalformedJson) {
+  const std::string file = (badGraphsDir() / "json_missing_comma.json").string();
+  const CliResult r = runCli({"validate", file});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ":5:5: malformed JSON: expected ',' or ']' in a list, found '{'"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(BadGraphCli, ValidateReportsEveryProblem) {
+  const std::string file = (badGraphsDir() / "several_problems.json").string();
+  const CliResult r = runCli({"validate", file});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ":8:29: node 'extra': unknown node type 'Countr'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(file + ":13:5: cannot link 'loop.time' (out real) to 'learner.state'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("7 problems in " + file), std::string::npos) << r.err;
+}
+
+TEST(BadGraphCli, RunRefusesABadGraph) {
+  const fs::path out = test::freshDir("bad-graph-cli-run");
+  const std::string file = (badGraphsDir() / "type_mismatch.json").string();
+  const CliResult r = runCli({"run", file, "--out", (out / "run").string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ":8:5: cannot link 'loop.time' (out real) to 'learner.state' (in "
+                              "int): types differ (real vs int)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "run")) << "a run directory was written for a refused graph";
+  fs::remove_all(out);
+}
+
+TEST(BadGraphCli, MissingGraphFile) {
+  const std::string file = (badGraphsDir() / "there_is_no_such_file.json").string();
+  const CliResult r = runCli({"validate", file});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ": cannot read the file: it does not exist"), std::string::npos)
+      << r.err;
+}
+
+struct BadArgs {
+  const char* name;
+  std::vector<std::string> args;
+  const char* message;
+};
+
+std::ostream& operator<<(std::ostream& os, const BadArgs& c) { return os << c.name; }
+
+class BadGraphCliArgs : public ::testing::TestWithParam<BadArgs> {};
+
+TEST_P(BadGraphCliArgs, ExitWithUsage) {
+  const BadArgs& c = GetParam();
+  const CliResult r = runCli(c.args);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(std::string("skygraph-run: ") + c.message), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("usage:"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+std::string tutorialGraph() {
+  return (test::sourceDir() / "graphs" / "tutorial" / "chain_walk.json").string();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Args, BadGraphCliArgs,
+    ::testing::Values(
+        BadArgs{"no_command", {}, "no command given"},
+        BadArgs{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'"},
+        BadArgs{"unknown_option",
+                {"validate", tutorialGraph(), "--frob"},
+                "unknown option '--frob' for this command"},
+        BadArgs{"episodes_not_a_number",
+                {"run", tutorialGraph(), "--episodes", "abc"},
+                "--episodes needs a whole number >= 1, not 'abc'"},
+        BadArgs{"episodes_zero",
+                {"run", tutorialGraph(), "--episodes", "0"},
+                "--episodes needs a whole number >= 1, not '0'"},
+        BadArgs{"seed_negative",
+                {"run", tutorialGraph(), "--seed", "-1"},
+                "--seed needs a whole number >= 0, not '-1'"},
+        BadArgs{"run_without_file", {"run"}, "run needs exactly one GRAPH file"},
+        BadArgs{"validate_without_file", {"validate"}, "validate needs exactly one GRAPH file"},
+        BadArgs{"set_without_equals",
+                {"run", tutorialGraph(), "--set", "slip"},
+                "--set needs NAME=VALUE, not 'slip'"},
+        BadArgs{"option_without_value",
+                {"run", tutorialGraph(), "--episodes"},
+                "option --episodes needs a value"}),
+    [](const ::testing::TestParamInfo<BadArgs>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+}  // namespace
+}  // namespace skygraph
