@@ -1,6 +1,7 @@
 #include "engine/core/graph.h"
 
 #include <algorithm>
+#include <functional>
 
 #include "engine/core/link_check.h"
 
@@ -162,9 +163,12 @@ std::optional<std::string> Graph::apply(const StructureChange& change) {
           for (ParamBase* p : m->params())
             if (p->spec().limits.required && !p->isSet())
               return "node '" + x.id + "': missing required parameter '" + p->name() + "'";
-          for (const auto& pr : m->configure())
-            return "node '" + x.id + "'" + (pr.param.empty() ? "" : ": parameter '" + pr.param + "'") +
-                   ": " + pr.message;
+          const auto problems = m->configure();
+          if (!problems.empty()) {
+            const ConfigProblem& pr = problems.front();
+            return "node '" + x.id + "'" +
+                   (pr.param.empty() ? "" : ": parameter '" + pr.param + "'") + ": " + pr.message;
+          }
           Module& added = add(std::move(m), x.id);
           added.reset();
           return std::nullopt;
@@ -199,6 +203,49 @@ void Graph::publish(Json event) {
 
 void Graph::publishWarning(const Module& m, const std::string& message) {
   publish({{"type", "warning"}, {"module", m.id()}, {"message", message}});
+}
+
+void Graph::resetAll() {
+  // Depth-first over data links, sources first; a cycle of pulls falls back to file order.
+  std::vector<int> state(modules_.size(), 0);  // 0 new, 1 in progress, 2 done
+  auto index = [this](const Module* m) {
+    for (size_t i = 0; i < modules_.size(); ++i)
+      if (modules_[i].get() == m) return i;
+    return modules_.size();
+  };
+  std::function<void(size_t)> visit = [&](size_t i) {
+    if (state[i] != 0) return;
+    state[i] = 1;
+    for (PortBase* p : modules_[i]->ports()) {
+      if (p->kind() != PortKind::DataIn) continue;
+      for (PortBase* src : p->peers()) {
+        const size_t j = index(&src->owner());
+        if (j < modules_.size() && state[j] == 0) visit(j);
+      }
+    }
+    modules_[i]->reset();
+    state[i] = 2;
+  };
+  for (size_t i = 0; i < modules_.size(); ++i) visit(i);
+}
+
+std::optional<std::filesystem::path> Graph::outputPath(const std::string& relative,
+                                                       std::string& why) const {
+  const std::filesystem::path p(relative);
+  if (run_dir_.empty()) {
+    why = "there is no run directory to write '" + relative + "' into";
+    return std::nullopt;
+  }
+  if (relative.empty() || p.is_absolute() || p.has_root_name()) {
+    why = "'" + relative + "' must be a relative path inside the run directory";
+    return std::nullopt;
+  }
+  for (const auto& part : p.lexically_normal())
+    if (part == "..") {
+      why = "'" + relative + "' leaves the run directory";
+      return std::nullopt;
+    }
+  return run_dir_ / p.lexically_normal();
 }
 
 Json Graph::structure() const {

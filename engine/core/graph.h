@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -95,6 +96,18 @@ class Graph {
   // The structure as plain data, for checkpoints: nodes with their parameter values, and links.
   Json structure() const;
 
+  // Calls every module's reset(), each after the modules whose out-ports it reads, so that a
+  // module may size itself from what its inputs offer (a learner from its action set's size).
+  void resetAll();
+
+  // Modules that write files write them here, and only here: a graph file cannot choose a path
+  // outside the run directory. Empty when the graph is not part of a run.
+  void setRunDirectory(std::filesystem::path dir) { run_dir_ = std::move(dir); }
+  // `relative` inside the run directory, or nothing (and why) for an absolute path, one that
+  // climbs out with "..", or when there is no run directory.
+  std::optional<std::filesystem::path> outputPath(const std::string& relative,
+                                                  std::string& why) const;
+
  private:
   const NodeRegistry& registry_;
   std::uint64_t seed_;
@@ -105,6 +118,7 @@ class Graph {
   std::vector<StructureChange> pending_;
   long episode_ = 0;
   long step_ = 0;
+  std::filesystem::path run_dir_;
 };
 
 // "node.port" -> ("node", "port"); node ids may contain '/', port names may not contain '.'.

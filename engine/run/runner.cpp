@@ -354,7 +354,8 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
   }
   s.csv.write("episode,return,steps,actions,sim_time,wall_time");
   s.attachEventLog();
-  for (const auto& m : s.graph->modules()) m->reset();
+  s.graph->setRunDirectory(s.dir);
+  s.graph->resetAll();
   s.events.write(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}}).dump());
   return s.execute(out, err);
 }
@@ -421,9 +422,10 @@ int resumeRun(const fs::path& dir, std::optional<long> episodes, bool progress,
     return kExitBadInput;
   }
   if (!s.findLoop(err)) return kExitBadInput;
+  s.graph->setRunDirectory(dir);
   try {
+    s.graph->resetAll();
     for (const auto& m : s.graph->modules()) {
-      m->reset();
       const Json& saved = ck.at("modules").at(m->id());
       Rng::State st{};
       for (size_t i = 0; i < st.size(); ++i) st[i] = saved.at("rng").at(i).get<std::uint64_t>();

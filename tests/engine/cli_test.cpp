@@ -1,0 +1,136 @@
+// The real skygraph-run binary, as a user runs it.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tests/support/run_helpers.h"
+
+namespace skygraph {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Cli {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+Cli cli(const std::string& args, const fs::path& dir) {
+  const std::string cmd = quote(SKYGRAPH_RUN_BINARY) + " " + args + " </dev/null >" +
+                          quote((dir / "out").string()) + " 2>" + quote((dir / "err").string());
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::readText(dir / "out"),
+          test::readText(dir / "err")};
+}
+
+const std::string kChain = (test::sourceDir() / "graphs/tutorial/chain_walk.json").string();
+
+TEST(Cli, NodesJsonListsEveryRegisteredType) {
+  const fs::path dir = test::freshDir("cli-nodes");
+  Cli r = cli("nodes --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["nodes"].size(), test::registry().all().size());
+  for (const NodeType& t : test::registry().all()) {
+    bool found = false;
+    for (const auto& n : j["nodes"]) {
+      if (n["type"] != t.info.name) continue;
+      found = true;
+      EXPECT_EQ(n["ports"].size(), t.ports.size()) << t.info.name;
+      EXPECT_EQ(n["params"].size(), t.params.size()) << t.info.name;
+    }
+    EXPECT_TRUE(found) << t.info.name;
+  }
+  std::set<std::string> types;
+  for (const auto& t : j["types"]) types.insert(t["name"]);
+  for (const char* t : {"real", "int", "vector", "action", "trigger", "step_info"})
+    EXPECT_TRUE(types.count(t)) << t;
+}
+
+TEST(Cli, NodesTextNamesTypesPortsAndParams) {
+  const fs::path dir = test::freshDir("cli-nodes-text");
+  Cli r = cli("nodes", dir);
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("TabularQ  [rl]"), std::string::npos);
+  EXPECT_NE(r.out.find("param alpha : real = 0.1 [0.0, 1.0]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in state : int"), std::string::npos);
+}
+
+TEST(Cli, ValidateRunResumeOnTheShippedGraph) {
+  const fs::path dir = test::freshDir("cli-run");
+  Cli v = cli("validate " + quote(kChain), dir);
+  EXPECT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.out.find(": ok (3 modules, 9 links)"), std::string::npos) << v.out;
+  const fs::path run = dir / "run";
+  Cli r = cli("run " + quote(kChain) + " --episodes 30 --seed 4 --set epsilon=0.3 --out " +
+                  quote(run.string()),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Piped: no progress line, only the closing one.
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("done: 30 episodes"), std::string::npos);
+  Cli res = cli("resume " + quote(run.string()) + " --episodes 50", dir);
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(test::returns(run).size(), 50u);
+}
+
+TEST(Cli, SigintWritesACheckpointAndExits130) {
+  const fs::path dir = test::freshDir("cli-sigint");
+  const fs::path run = dir / "run";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execl(SKYGRAPH_RUN_BINARY, "skygraph-run", "run", kChain.c_str(), "--episodes", "100000000",
+          "--out", run.c_str(), static_cast<char*>(nullptr));
+    _exit(99);
+  }
+  // Wait until episodes are being written, then interrupt as Ctrl-C would.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(run / "episodes.csv") || fs::file_size(run / "episodes.csv") < 1000) {
+    ASSERT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const long rows = static_cast<long>(test::returns(run).size());
+  EXPECT_TRUE(fs::exists(run / "checkpoints" /
+                         ("episode-" + std::string(8 - std::to_string(rows).size(), '0') +
+                          std::to_string(rows) + ".json")))
+      << rows << " rows";
+  // Resuming continues where it stopped.
+  Cli res = cli("resume " + quote(run.string()) + " --episodes " + std::to_string(rows + 10), dir);
+  EXPECT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(static_cast<long>(test::returns(run).size()), rows + 10);
+}
+
+TEST(Cli, HelpAndVersion) {
+  const fs::path dir = test::freshDir("cli-help");
+  Cli h = cli("--help", dir);
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("usage:"), std::string::npos);
+  Cli v = cli("--version", dir);
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out, "skygraph-run 0.1.0\n");
+}
+
+}  // namespace
+}  // namespace skygraph
