@@ -1,11 +1,13 @@
 #include "nodes/register_all.h"
 
 #include "engine/core/core_nodes.h"
+#include "nodes/bf/ngnet_node.h"
 #include "nodes/rl/tabular_q.h"
 #include "nodes/util/counter.h"
 #include "nodes/util/mtest.h"
 #include "nodes/util/repeater.h"
 #include "sims/chain_walk/chain_walk.h"
+#include "sims/maze2d/maze2d_node.h"
 
 namespace skygraph {
 
@@ -16,6 +18,8 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<MTest>();
   r.add<TabularQ>();
   r.add<ChainWalk>();
+  r.add<NGnetNode>();
+  r.add<Maze2D>();
 }
 
 }  // namespace skygraph

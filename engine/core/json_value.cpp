@@ -1,5 +1,6 @@
 #include "engine/core/json_value.h"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -19,6 +20,19 @@ Json toJson(const Eigen::MatrixXd& m) {
     j.push_back(std::move(row));
   }
   return j;
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string formatRange(const std::optional<double>& min, const std::optional<double>& max) {
+  if (min && max) return "in [" + formatNumber(*min) + ", " + formatNumber(*max) + "]";
+  if (min) return ">= " + formatNumber(*min);
+  if (max) return "<= " + formatNumber(*max);
+  return "";
 }
 
 std::string describeJson(const Json& j) {

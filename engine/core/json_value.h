@@ -23,6 +23,12 @@ std::optional<std::string> fromJson(const Json& j, Eigen::VectorXd& out);
 std::optional<std::string> fromJson(const Json& j, Eigen::MatrixXd& out);
 std::optional<std::string> fromJson(const Json& j, std::vector<double>& out);
 
+// The shortest text that reads back as v: "1" rather than "1.0", for messages and listings.
+std::string formatNumber(double v);
+
+// A range as people read it: "in [0, 1]", ">= 1", "<= 5", or "" when unbounded.
+std::string formatRange(const std::optional<double>& min, const std::optional<double>& max);
+
 // "a string", "an object", ...: for messages.
 std::string describeJson(const Json& j);
 

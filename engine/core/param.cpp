@@ -1,20 +1,8 @@
 #include "engine/core/param.h"
 
-#include <charconv>
-
 #include "engine/core/module.h"
 
 namespace skygraph {
-namespace {
-
-// Shortest form that reads back exactly: 1 rather than 1.0, 1e-09 rather than 1.0000000000000001e-09.
-std::string numberText(double v) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-}  // namespace
 
 ParamBase::ParamBase(Module* owner, TypeId type, std::string name, std::string help,
                      ParamLimits limits) {
@@ -36,14 +24,7 @@ std::optional<std::string> ParamBase::checkRange(double v) const {
   const bool low = l.min && v < *l.min;
   const bool high = l.max && v > *l.max;
   if (!low && !high) return std::nullopt;
-  std::string range;
-  if (l.min && l.max)
-    range = "in [" + numberText(*l.min) + ", " + numberText(*l.max) + "]";
-  else if (l.min)
-    range = ">= " + numberText(*l.min);
-  else
-    range = "<= " + numberText(*l.max);
-  return numberText(v) + " is out of range: must be " + range;
+  return formatNumber(v) + " is out of range: must be " + formatRange(l.min, l.max);
 }
 
 }  // namespace skygraph

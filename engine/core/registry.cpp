@@ -103,10 +103,7 @@ std::string NodeRegistry::toText() const {
         os << " (required)";
       else
         os << " = " << p.default_value.dump();
-      if (p.limits.min || p.limits.max) {
-        os << " [" << (p.limits.min ? Json(*p.limits.min).dump() : "") << ", "
-           << (p.limits.max ? Json(*p.limits.max).dump() : "") << "]";
-      }
+      if (p.limits.min || p.limits.max) os << ", " << formatRange(p.limits.min, p.limits.max);
       if (!p.limits.unit.empty()) os << " " << p.limits.unit;
       os << "  - " << p.help << "\n";
     }

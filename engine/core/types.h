@@ -75,6 +75,12 @@ struct EpisodeEnd {
   std::string reason;
 };
 
+// A time limit or a stop cuts an episode short; any other reason ("goal", "out_of_plane",
+// "finished", a fall) ends it in a terminal state.
+inline bool isTruncation(const std::string& end_reason) {
+  return end_reason == "max_time" || end_reason == "max_steps" || end_reason == "stopped";
+}
+
 }  // namespace skygraph
 
 SKYGRAPH_TYPE(skygraph::Trigger, "trigger", "An event with no payload; a trigger slot accepts any signal.");

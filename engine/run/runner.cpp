@@ -235,7 +235,8 @@ struct Session {
             const double elapsed = std::chrono::duration<double>(now - t0).count();
             const double rate = (done - first) / std::max(elapsed, 1e-9);
             out << "\r  episode " << done << "/" << target << "  return " << std::setprecision(4)
-                << last_return << "  " << std::setprecision(5) << rate << " episodes/s  ETA "
+                << last_return << "  " << std::fixed << std::setprecision(rate < 100 ? 1 : 0)
+                << rate << std::defaultfloat << " episodes/s  ETA "
                 << duration((target - done) / rate) << "   " << std::flush;
           }
         }
@@ -262,8 +263,8 @@ struct Session {
       return kExitInterrupted;
     }
     out << "done: " << done - first << " episodes in " << std::setprecision(3) << elapsed << " s ("
-        << std::setprecision(5) << (done - first) / std::max(elapsed, 1e-9)
-        << " episodes/s), last return " << std::setprecision(4) << last_return << ", run directory "
+        << std::fixed << std::setprecision(0) << (done - first) / std::max(elapsed, 1e-9)
+        << std::defaultfloat << " episodes/s), last return " << std::setprecision(4) << last_return << ", run directory "
         << dir.string() << "\n";
     return kExitOk;
   }

@@ -61,7 +61,7 @@ void TabularQ::onStep(const StepInfo&) {
 
 void TabularQ::onEpisodeEnd(const EpisodeResult& result) {
   if (prev_action_ >= 0) {
-    const bool terminal = result.end_reason == "finished";
+    const bool terminal = !isTruncation(result.end_reason);
     update(reward_sum_ + (terminal ? 0.0 : gamma() * q_.row(readState()).maxCoeff()));
   }
   prev_state_ = prev_action_ = -1;

@@ -15,8 +15,9 @@ class TabularQ final : public Module {
     return {"TabularQ", "rl",
             "Q-learning on a table of discrete states and actions with epsilon-greedy selection. "
             "At each `step` it updates the previous action's value from the reward since then and "
-            "the state read from `state`, then emits its next `action`. An episode that ends with "
-            "reason \"finished\" counts as terminal (next value 0); a time limit bootstraps."};
+            "the state read from `state`, then emits its next `action`. An episode that ends in a "
+            "terminal state (any reason but a time or step limit) has next value 0; a limit "
+            "bootstraps."};
   }
 
   Param<int> states{this, "states", 0, "Number of discrete states.", {.min = 1, .required = true}};

@@ -64,7 +64,7 @@ TEST(Cli, NodesTextNamesTypesPortsAndParams) {
   Cli r = cli("nodes", dir);
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("TabularQ  [rl]"), std::string::npos);
-  EXPECT_NE(r.out.find("param alpha : real = 0.1 [0.0, 1.0]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("param alpha : real = 0.1, in [0, 1]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("in state : int"), std::string::npos);
 }
 

@@ -1,0 +1,101 @@
+#include "nodes/bf/ngnet_node.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace skygraph {
+
+bf::GridSpec NGnetNode::spec() const {
+  bf::GridSpec s;
+  s.min = min();
+  s.max = max();
+  for (Eigen::Index i = 0; i < counts().size(); ++i) s.count.push_back(static_cast<int>(counts()[i]));
+  s.width_factor = width_factor();
+  s.inverse_variance = inverse_variance();
+  return s;
+}
+
+std::vector<ConfigProblem> NGnetNode::configure() {
+  std::vector<ConfigProblem> problems;
+  const Eigen::Index d = min().size();
+  if (d == 0) problems.push_back({"min", "needs one value per state dimension"});
+  if (max().size() != d)
+    problems.push_back({"max", "has " + std::to_string(max().size()) + " values, min has " +
+                                   std::to_string(d)});
+  if (counts().size() != d)
+    problems.push_back({"counts", "has " + std::to_string(counts().size()) + " values, min has " +
+                                      std::to_string(d)});
+  for (Eigen::Index i = 0; i < counts().size(); ++i)
+    if (counts()[i] != std::floor(counts()[i]))
+      problems.push_back({"counts", "must be whole numbers"});
+  if (inverse_variance().size() != 0 && inverse_variance().size() != d)
+    problems.push_back({"inverse_variance", "needs " + std::to_string(d) + " values or none"});
+  for (Eigen::Index i = 0; i < inverse_variance().size(); ++i)
+    if (inverse_variance()[i] <= 0)
+      problems.push_back({"inverse_variance", "must be > 0: a zero makes the covariance singular"});
+  if (noise_inverse_covariance() > 0 && inverse_variance().size() != 0) {
+    double smallest = inverse_variance().minCoeff() - noise_inverse_variance();
+    if (noise_inverse_covariance() >= smallest)
+      problems.push_back({"noise_inverse_covariance",
+                          "must stay below the smallest diagonal of Sigma^-1 after noise (" +
+                              std::to_string(smallest) + ") to keep covariances positive definite"});
+  }
+  if (!problems.empty()) return problems;
+  try {
+    const auto bfs_ = bf::gridAllocation(spec());
+    if (auto errors = bf::validate(bfs_); !errors.empty()) return {{"", errors.front()}};
+    size_ = static_cast<int>(bfs_.size());
+  } catch (const std::invalid_argument& e) {
+    return {{"", e.what()}};
+  }
+  return {};
+}
+
+void NGnetNode::reset() {
+  bf::GridNoise noise{noise_center(), noise_inverse_variance(), noise_inverse_covariance()};
+  const bool noisy = noise.center > 0 || noise.inverse_variance > 0 || noise.inverse_covariance > 0;
+  std::vector<bf::Gaussian> g = noisy ? bf::gridAllocation(spec(), noise, [this] { return rng().uniform(); })
+                                      : bf::gridAllocation(spec());
+  if (auto errors = bf::validate(g); !errors.empty()) fail("after noise: " + errors.front());
+  net_ = std::make_unique<bf::NGnet>(std::move(g));
+  size_ = static_cast<int>(net_->size());
+  last_x_.resize(0);
+}
+
+const bf::NGnet& NGnetNode::network() {
+  if (!net_) fail("the basis functions are read before the run started");
+  return *net_;
+}
+
+const Eigen::VectorXd& NGnetNode::computeFeatures() {
+  const Eigen::VectorXd& x = state.get();
+  if (last_x_.size() != x.size() || last_x_ != x) {
+    if (x.size() != network().dimension())
+      fail("state has " + std::to_string(x.size()) + " elements; the BFs have " +
+           std::to_string(network().dimension()));
+    net_->features(x, phi_);
+    last_x_ = x;
+  }
+  return phi_;
+}
+
+void NGnetNode::saveState(Json& s) const {
+  Json bfs_json = Json::array();
+  for (const auto& g : net_->bfs()) bfs_json.push_back({{"mu", toJson(g.mu)}, {"sigma", toJson(g.sigma)}});
+  s["bfs"] = std::move(bfs_json);
+}
+
+void NGnetNode::loadState(const Json& s) {
+  std::vector<bf::Gaussian> g;
+  for (const Json& b : s.at("bfs")) {
+    bf::Gaussian x;
+    if (auto err = fromJson(b.at("mu"), x.mu)) fail("checkpoint: " + *err);
+    if (auto err = fromJson(b.at("sigma"), x.sigma)) fail("checkpoint: " + *err);
+    g.push_back(std::move(x));
+  }
+  net_ = std::make_unique<bf::NGnet>(std::move(g));
+  size_ = static_cast<int>(net_->size());
+  last_x_.resize(0);
+}
+
+}  // namespace skygraph
