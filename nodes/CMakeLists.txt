@@ -3,5 +3,17 @@ add_library(skygraph_nodes
   rl/tabular_q.cpp
   bf/ngnet.cpp
   bf/ngnet_node.cpp
+  fa/linear_q.cpp
+  fa/wire_fitting.cpp
+  fa/selection.cpp
+  fa/fa_nodes.cpp
+  rl/peng_q_lambda.cpp
+  rl/q_lambda_node.cpp
+  action/bftrans.cpp
+  action/dcob.cpp
+  action/radial_actions.cpp
+  action/grid_actions.cpp
+  action/dcob_node.cpp
+  action/radial_node.cpp
 )
 target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)

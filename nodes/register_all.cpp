@@ -1,7 +1,11 @@
 #include "nodes/register_all.h"
 
 #include "engine/core/core_nodes.h"
+#include "nodes/action/dcob_node.h"
+#include "nodes/action/radial_node.h"
 #include "nodes/bf/ngnet_node.h"
+#include "nodes/fa/fa_nodes.h"
+#include "nodes/rl/q_lambda_node.h"
 #include "nodes/rl/tabular_q.h"
 #include "nodes/util/counter.h"
 #include "nodes/util/mtest.h"
@@ -20,6 +24,13 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<ChainWalk>();
   r.add<NGnetNode>();
   r.add<Maze2D>();
+  r.add<LinearQNode>();
+  r.add<WireFittingNode>();
+  r.add<QLambdaNode>();
+  r.add<DCOBNode>();
+  r.add<WFDCOBNode>();
+  r.add<RadialActionsNode>();
+  r.add<RadialWiresNode>();
 }
 
 }  // namespace skygraph

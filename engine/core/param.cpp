@@ -4,6 +4,18 @@
 
 namespace skygraph {
 
+Eigen::MatrixXd matrixOf(std::initializer_list<std::initializer_list<double>> rows) {
+  const auto cols = rows.size() ? static_cast<Eigen::Index>(rows.begin()->size()) : 0;
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), cols);
+  Eigen::Index r = 0;
+  for (const auto& row : rows) {
+    Eigen::Index c = 0;
+    for (double v : row) m(r, c++) = v;
+    ++r;
+  }
+  return m;
+}
+
 ParamBase::ParamBase(Module* owner, TypeId type, std::string name, std::string help,
                      ParamLimits limits) {
   spec_.name = std::move(name);

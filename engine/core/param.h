@@ -13,6 +13,9 @@ namespace skygraph {
 
 class Module;
 
+// A matrix default written as rows: matrixOf({{0.1, 0.5}}).
+Eigen::MatrixXd matrixOf(std::initializer_list<std::initializer_list<double>> rows);
+
 struct ParamLimits {
   std::optional<double> min;  // numbers, and each element of vectors and matrices
   std::optional<double> max;
