@@ -33,12 +33,12 @@ std::vector<ConfigProblem> NGnetNode::configure() {
   for (Eigen::Index i = 0; i < inverse_variance().size(); ++i)
     if (inverse_variance()[i] <= 0)
       problems.push_back({"inverse_variance", "must be > 0: a zero makes the covariance singular"});
-  if (noise_inverse_covariance() > 0 && inverse_variance().size() != 0) {
-    double smallest = inverse_variance().minCoeff() - noise_inverse_variance();
+  if (problems.empty() && noise_inverse_covariance() > 0 && inverse_variance().size() != 0) {
+    const double smallest = inverse_variance().minCoeff() - noise_inverse_variance();
     if (noise_inverse_covariance() >= smallest)
       problems.push_back({"noise_inverse_covariance",
                           "must stay below the smallest diagonal of Sigma^-1 after noise (" +
-                              std::to_string(smallest) + ") to keep covariances positive definite"});
+                              formatNumber(smallest) + ") to keep covariances positive definite"});
   }
   if (!problems.empty()) return problems;
   try {

@@ -22,7 +22,9 @@ double checkedMax(const Eigen::Ref<const Eigen::VectorXd>& values, double tau) {
 }
 
 // With an infinite max, exp((v - max)/tau) is NaN for the maxima; the limit is greedy.
-bool greedy(double tau, double best) { return tau <= 0 || std::isinf(best); }
+bool greedy(double tau, double best) {
+  return tau <= 0 || std::isinf(best);
+}
 
 // exp((v - max)/tau) in (0, 1]; an infinitely worse value gets 0 even at tau = inf.
 double weight(double v, double best, double tau) {

@@ -9,14 +9,19 @@
 
 namespace skygraph::fa {
 
+class UniformRef;
+
+// A lambda or other functor returning U[0,1) draws.
+template <class F>
+concept UniformDraws = !std::same_as<std::remove_cvref_t<F>, UniformRef> && std::invocable<F&> &&
+                       std::convertible_to<std::invoke_result_t<F&>, double>;
+
 // Refers to a source of U[0,1) draws without owning it: an object pointer and a plain function,
 // so passing one allocates nothing (unlike std::function). A parameter type only; it must not
 // outlive what it refers to.
 class UniformRef {
  public:
-  template <class F>
-    requires(!std::same_as<std::remove_cvref_t<F>, UniformRef> && std::invocable<F&> &&
-             std::convertible_to<std::invoke_result_t<F&>, double>)
+  template <UniformDraws F>
   UniformRef(F&& source) noexcept  // implicit, so that a lambda passes as is
       : object_(const_cast<void*>(static_cast<const void*>(std::addressof(source)))),
         draw_([](void* object) -> double {

@@ -78,8 +78,8 @@ class WireFitting final : public ActionValueFunction {
   mutable int argmax_q_ = 0;
   mutable int argmin_d_ = 0;
   mutable int zero_count_ = 0;
-  mutable double sum_ratio_ = 0;   // S = sum_i d_min / d_i
-  mutable double spread_ = 0;      // T = sum_{i != k} (q_i - q_k) / d_i, k = argmin d
+  mutable double sum_ratio_ = 0;  // S = sum_i d_min / d_i
+  mutable double spread_ = 0;     // T = sum_{i != k} (q_i - q_k) / d_i, k = argmin d
 };
 
 }  // namespace skygraph::fa

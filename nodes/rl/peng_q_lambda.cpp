@@ -70,7 +70,8 @@ void PengQLambda::update(const Eigen::VectorXd& phi_n, const fa::ActionRef& a_n,
   const double target = reward + (phi_next ? config_.gamma * afv_.maxValue(*phi_next) : 0.0);
   const double e = target - v;  // eq. 2.1a
   td_error_ = target - q;       // eq. 2.1b
-  theta.noalias() += (alpha * e) * trace_ + (alpha * td_error_) * *gradient;  // eq. 2.1c
+  // eq. 2.1c
+  theta.noalias() += (alpha * e) * trace_ + (alpha * td_error_) * *gradient;
   updateTrace(*gradient);
   afv_.afterUpdate();
 }

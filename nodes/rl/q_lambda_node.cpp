@@ -64,7 +64,7 @@ void QLambdaNode::learn(const Eigen::VectorXd* phi_next) {
   td_error_ = learner_->tdError();
   // A NaN anywhere in theta shows in the next TD error; stop before it reaches the logs.
   if (!std::isfinite(td_error_))
-    fail("Q diverged: the TD error is " + std::to_string(td_error_) + " in episode " +
+    fail("Q diverged: the TD error is " + formatNumber(td_error_) + " in episode " +
          std::to_string(episodes_));
   acting_ = false;
 }

@@ -38,7 +38,6 @@ struct BadCase {
 std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.file; }
 
 // Read off `skygraph-run validate` on each file.
-// loader fix still to be made (see the comment on each).
 const BadCase kCases[] = {
     // Malformed JSON.
     {"json_missing_comma.json", 5, 5, "malformed JSON: expected ',' or ']' in a list, found '{'"},
@@ -135,6 +134,30 @@ const BadCase kCases[] = {
      "lib_chain/lib08.json"},
     // Several problems at once (each is checked in SeveralProblemsAreAllReported).
     {"several_problems.json", 3, 3, "unknown key \"nodez\" (did you mean 'nodes'?)", 7},
+    // Maze2D's own checks (the Maze2D issue), on the shipped DCOB graph with one thing wrong.
+    {"maze_zero_length_wall.json", 5, 89,
+     "node 'maze' (Maze2D): parameter 'walls': wall 0 has zero length at (0.2, 0.3)"},
+    {"maze_start_in_wall.json", 5, 89,
+     "node 'maze' (Maze2D): parameter 'start': start (-0.6, 0) lies on wall 1"},
+    {"maze_start_outside.json", 5, 89,
+     "node 'maze' (Maze2D): parameter 'start': start (1.5, 0) is outside the plane"},
+    {"maze_goal_radius_zero.json", 5, 95,
+     "node 'maze' (Maze2D): parameter 'goal_radius': goal radius must be positive, got 0"},
+    {"maze_unknown_layout.json", 5, 59,
+     "node 'maze' (Maze2D): parameter 'layout': no layout 7 (known: 0, 1, 2, 3, 4, 10)"},
+    {"ngnet_singular_covariance.json", 6, 66,
+     "node 'bf' (NGnet): parameter 'inverse_variance': must be > 0: a zero makes the covariance "
+     "singular"},
+    {"dcob_no_actions.json", 7, 67,
+     "node 'dcob' (DCOB): parameter 'interval_factors': the set I is empty: DCOB would have no "
+     "actions"},
+    {"qlambda_alpha_out_of_range.json", 9, 92,
+     "node 'learner' (QLambda): parameter 'alpha0': 1.5 is out of range: must be in [0, 1]"},
+    {"qlambda_tau_negative.json", 9, 127,
+     "node 'learner' (QLambda): parameter 'tau0': -0.1 is out of range: must be >= 0"},
+    {"qlambda_unknown_trace.json", 9, 161,
+     "node 'learner' (QLambda): parameter 'trace': \"dutch\" is not one of \"replacing\", "
+     "\"replacing_max\", \"accumulating\""},
 };
 
 std::string replaceDir(std::string s) {

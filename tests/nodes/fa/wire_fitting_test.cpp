@@ -67,6 +67,17 @@ TEST(WireFitting, TwoWiresByHand) {
   EXPECT_TRUE(q.isApprox(vec({1, 2})));
 }
 
+TEST(WireFitting, ChoiceActionIsTheWiresU) {
+  WireFitting wf(3, {vec({0.0, 1.0}), vec({-1.0, 0.5})});
+  EXPECT_EQ(wf.actionDimension(), 2);
+  EXPECT_EQ(wf.choiceCount(), 2);
+  EXPECT_FALSE(wf.isLinear());
+  Eigen::VectorXd u;
+  wf.choiceAction(1, u);
+  EXPECT_TRUE(u.isApprox(vec({-1.0, 0.5})));
+  EXPECT_THROW(wf.choiceAction(2, u), std::out_of_range);
+}
+
 TEST(WireFitting, DefaultSmoothingIsTheThesisC) {
   WireFitting wf(1, {vec({0.0})});
   EXPECT_EQ(wf.smoothing(), 0.001);
