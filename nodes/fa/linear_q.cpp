@@ -36,19 +36,23 @@ Eigen::Ref<const Eigen::VectorXd> LinearQ::actionParameters(int a) const {
   return theta_.segment(checkedAction({a}) * feature_size_, feature_size_);
 }
 
+// theta seen as the |K| x |U| matrix whose column u is theta_u, so that all Q(x, u) are one
+// matrix-vector product (the hot path of every action).
+Eigen::Map<const Eigen::MatrixXd> LinearQ::table() const {
+  return Eigen::Map<const Eigen::MatrixXd>(theta_.data(), feature_size_, action_count_);
+}
+
 void LinearQ::choiceValues(const Eigen::VectorXd& phi, Eigen::VectorXd& values) const {
   check(phi);
   values.resize(action_count_);
-  for (int a = 0; a < action_count_; ++a)
-    values(a) = theta_.segment(a * feature_size_, feature_size_).dot(phi);
+  values.noalias() = table().transpose() * phi;
 }
 
 double LinearQ::maxValue(const Eigen::VectorXd& phi) const {
   check(phi);
-  double best = theta_.head(feature_size_).dot(phi);
-  for (int a = 1; a < action_count_; ++a)
-    best = std::max(best, theta_.segment(a * feature_size_, feature_size_).dot(phi));
-  return best;
+  scratch_.resize(action_count_);
+  scratch_.noalias() = table().transpose() * phi;
+  return scratch_.maxCoeff();
 }
 
 double LinearQ::value(const Eigen::VectorXd& phi, const ActionRef& a) const {

@@ -32,8 +32,11 @@ class LinearQ final : public ActionValueFunction {
   void check(const Eigen::VectorXd& phi) const;
   int checkedAction(const ActionRef& a) const;
 
+  Eigen::Map<const Eigen::MatrixXd> table() const;
+
   Eigen::Index feature_size_;
   int action_count_;
+  mutable Eigen::VectorXd scratch_;  // Q(x, .) for maxValue; one thread per instance
   // theta = (theta_1^T, ..., theta_|U|^T)^T, the layout of section 2.2.1.
   Eigen::VectorXd theta_;
 };

@@ -53,6 +53,18 @@ void PengQLambda::update(const Eigen::VectorXd& phi_n, const fa::ActionRef& a_n,
   if (config_.timing == ValueTiming::Now) {
     q = afv_.value(phi_n, a_n);
     v = afv_.maxValue(phi_n);
+    if (afv_.isLinear()) {
+      // A linear Q's gradient is phi in one block and does not depend on theta, so eqs. 2.1c-d
+      // go through addGradient without a dense gradient vector: the same numbers, fewer passes.
+      const double target = reward + (phi_next ? config_.gamma * afv_.maxValue(*phi_next) : 0.0);
+      const double e = target - v;  // eq. 2.1a
+      td_error_ = target - q;       // eq. 2.1b
+      theta.noalias() += (alpha * e) * trace_;
+      afv_.addGradient(phi_n, a_n, alpha * td_error_, theta);  // eq. 2.1c
+      updateLinearTrace(phi_n, a_n);                          // eq. 2.1d
+      afv_.afterUpdate();
+      return;
+    }
     gradient_.setZero();
     afv_.addGradient(phi_n, a_n, 1.0, gradient_);
   } else {
@@ -74,6 +86,26 @@ void PengQLambda::update(const Eigen::VectorXd& phi_n, const fa::ActionRef& a_n,
   theta.noalias() += (alpha * e) * trace_ + (alpha * td_error_) * *gradient;
   updateTrace(*gradient);
   afv_.afterUpdate();
+}
+
+void PengQLambda::updateLinearTrace(const Eigen::VectorXd& phi_n, const fa::ActionRef& a_n) {
+  const double decay = config_.gamma * config_.lambda;
+  switch (config_.trace) {
+    case TraceKind::Replacing:
+      afv_.addGradient(phi_n, a_n, 1.0, trace_);
+      trace_ = (decay * trace_).cwiseMin(config_.trace_max);
+      break;
+    case TraceKind::ReplacingMax:
+      // max(Tr, grad Q) differs from Tr only where grad Q is non-zero, in a's block.
+      gradient_.setZero();
+      afv_.addGradient(phi_n, a_n, 1.0, gradient_);
+      trace_ = decay * trace_.cwiseMax(gradient_);
+      break;
+    case TraceKind::Accumulating:
+      afv_.addGradient(phi_n, a_n, 1.0, trace_);
+      trace_ *= decay;  // eq. 2.1d
+      break;
+  }
 }
 
 void PengQLambda::updateTrace(const Eigen::VectorXd& gradient) {

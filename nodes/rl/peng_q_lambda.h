@@ -77,6 +77,7 @@ class PengQLambda {
   };
 
   void updateTrace(const Eigen::VectorXd& gradient);
+  void updateLinearTrace(const Eigen::VectorXd& phi_n, const fa::ActionRef& a_n);
 
   fa::ActionValueFunction& afv_;
   PengQLambdaConfig config_;
