@@ -20,20 +20,19 @@ void QLambdaNode::reset() {
   c.timing = value_timing() == "now" ? rl::ValueTiming::Now : rl::ValueTiming::AtSelection;
   learner_ = std::make_unique<rl::PengQLambda>(*q_, c);
   episodes_ = 0;
-  acting_ = false;
-  reward_sum_ = 0;
+  current_ = previous_ = Taken{};
   td_error_ = 0;
 }
 
-fa::ActionRef QLambdaNode::taken() const {
-  return {choice_, q_->actionDimension() > 0 ? &u_n_ : nullptr};
+fa::ActionRef QLambdaNode::ref(const Taken& a) const {
+  return {a.choice, q_->actionDimension() > 0 ? &a.u : nullptr};
 }
 
 void QLambdaNode::onEpisodeStart(const EpisodeInfo&) {
   alpha_ = rl::stepSize(alpha0(), alpha_decay(), episodes_, alpha_min());
   tau_ = rl::temperature(tau0(), tau_decay(), episodes_, tau_min());
   learner_->startEpisode();
-  acting_ = false;
+  current_.active = previous_.active = false;
   choose();
 }
 
@@ -44,39 +43,49 @@ void QLambdaNode::choose() {
          std::to_string(q_->featureSize()));
   q_->choiceValues(phi, values_);
   auto uniform = [this] { return rng().uniform(); };
+  int i = 0;
   try {
-    choice_ = fa::boltzmannSelect(values_, tau_, uniform);
+    i = fa::boltzmannSelect(values_, tau_, uniform);
   } catch (const std::invalid_argument& e) {
     fail(std::string("Q is not a number at the current state (") + e.what() + ")");
   }
-  phi_n_ = phi;
-  if (q_->actionDimension() > 0) q_->choiceAction(choice_, u_n_);
-  learner_->chose(phi_n_, taken());
-  acting_ = true;
-  reward_sum_ = 0;
-  action.emit({choice_});
-  if (q_->actionDimension() > 0) continuous_action.emit(u_n_);
+  current_.phi = phi;
+  current_.choice = i;
+  if (q_->actionDimension() > 0) q_->choiceAction(i, current_.u);
+  current_.reward = 0;
+  current_.active = true;
+  learner_->chose(current_.phi, ref(current_));
+  action.emit({i});
+  if (q_->actionDimension() > 0) continuous_action.emit(current_.u);
 }
 
-void QLambdaNode::learn(const Eigen::VectorXd* phi_next) {
-  if (!acting_) return;
-  learner_->update(phi_n_, taken(), reward_sum_, phi_next, alpha_);
+void QLambdaNode::learn(Taken& a, const Eigen::VectorXd* phi_next) {
+  if (!a.active) return;
+  learner_->update(a.phi, ref(a), a.reward, phi_next, alpha_);
   td_error_ = learner_->tdError();
   // A NaN anywhere in theta shows in the next TD error; stop before it reaches the logs.
   if (!std::isfinite(td_error_))
     fail("Q diverged: the TD error is " + formatNumber(td_error_) + " in episode " +
          std::to_string(episodes_));
-  acting_ = false;
+  a.active = false;
 }
 
 void QLambdaNode::onActionEnd() {
-  learn(&features.get());
+  if (value_timing() == "now") {
+    learn(current_, &features.get());
+    choose();
+    return;
+  }
+  // SkyAI's order: u_{n+1} is chosen before u_n is learned from, so the values cached at each
+  // choice are one update old when the update uses them.
+  std::swap(previous_, current_);
   choose();
+  learn(previous_, &features.get());
 }
 
 void QLambdaNode::onEpisodeEnd(const EpisodeResult& result) {
   const bool terminal = !isTruncation(result.end_reason) && terminal_value() == "zero";
-  learn(terminal ? nullptr : &features.get());
+  learn(current_, terminal ? nullptr : &features.get());
   ++episodes_;
 }
 

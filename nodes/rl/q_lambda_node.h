@@ -72,13 +72,22 @@ class QLambdaNode final : public Module {
   void loadState(const Json& s) override;
 
  private:
+  // An action as the learner keeps it until it is learned from.
+  struct Taken {
+    Eigen::VectorXd phi;  // phi(x_n)
+    int choice = -1;
+    Eigen::VectorXd u;    // U of the chosen wire (wire-fitting)
+    double reward = 0;    // R_n so far
+    bool active = false;
+  };
+
   void onEpisodeStart(const EpisodeInfo&);
-  void onReward(const double& r) { reward_sum_ += r; }
+  void onReward(const double& r) { current_.reward += r; }
   void onActionEnd();
   void onEpisodeEnd(const EpisodeResult& result);
-  void learn(const Eigen::VectorXd* phi_next);
+  void learn(Taken& a, const Eigen::VectorXd* phi_next);
   void choose();
-  fa::ActionRef taken() const;
+  fa::ActionRef ref(const Taken& a) const;
 
   fa::ActionValueFunction* q_ = nullptr;
   std::unique_ptr<rl::PengQLambda> learner_;
@@ -86,12 +95,8 @@ class QLambdaNode final : public Module {
   double alpha_ = 0;
   double tau_ = 0;
   double td_error_ = 0;
-  // The running action: where it started, what it was, what it has earned.
-  bool acting_ = false;
-  Eigen::VectorXd phi_n_;
-  int choice_ = -1;
-  Eigen::VectorXd u_n_;
-  double reward_sum_ = 0;
+  Taken current_;
+  Taken previous_;  // under value_timing "at_selection", the action learned after the next is chosen
   Eigen::VectorXd values_;
 };
 
