@@ -15,5 +15,6 @@ add_library(skygraph_nodes
   action/grid_actions.cpp
   action/dcob_node.cpp
   action/radial_node.cpp
+  action/grid_node.cpp
 )
 target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)

@@ -2,6 +2,7 @@
 
 #include "engine/core/core_nodes.h"
 #include "nodes/action/dcob_node.h"
+#include "nodes/action/grid_node.h"
 #include "nodes/action/radial_node.h"
 #include "nodes/bf/ngnet_node.h"
 #include "nodes/fa/fa_nodes.h"
@@ -31,6 +32,8 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<WFDCOBNode>();
   r.add<RadialActionsNode>();
   r.add<RadialWiresNode>();
+  r.add<GridActionsNode>();
+  r.add<GridWiresNode>();
 }
 
 }  // namespace skygraph

@@ -13,6 +13,7 @@ LinearQ::LinearQ(Eigen::Index feature_size, int action_count)
                                 std::to_string(feature_size) + " and " +
                                 std::to_string(action_count));
   theta_ = Eigen::VectorXd::Zero(feature_size * action_count);
+  scratch_ = Eigen::VectorXd::Zero(action_count);
 }
 
 void LinearQ::check(const Eigen::VectorXd& phi) const {
@@ -50,7 +51,6 @@ void LinearQ::choiceValues(const Eigen::VectorXd& phi, Eigen::VectorXd& values) 
 
 double LinearQ::maxValue(const Eigen::VectorXd& phi) const {
   check(phi);
-  scratch_.resize(action_count_);
   scratch_.noalias() = table().transpose() * phi;
   return scratch_.maxCoeff();
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/vectors.h"
+
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -13,12 +15,7 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
+using test::vec;
 
 Eigen::MatrixXd mat2(double a, double b, double c, double d) {
   Eigen::MatrixXd m(2, 2);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/vectors.h"
+
 #include <initializer_list>
 #include <stdexcept>
 #include <vector>
@@ -11,12 +13,7 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
+using test::vec;
 
 // Centers (0, 0), (1, 0.5), (3, 0); d_n = (1, 1, 3).
 BFTrans threeBfTrans() {

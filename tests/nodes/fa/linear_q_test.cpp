@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/vectors.h"
+
 #include <cstdlib>
 #include <initializer_list>
 #include <stdexcept>
@@ -13,12 +15,7 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
+using test::vec;
 
 TEST(LinearQ, StartsAtZeroWithTheThesisLayout) {
   LinearQ q(3, 2);
@@ -80,28 +77,6 @@ TEST(LinearQ, RejectsBadSizesAndActions) {
   EXPECT_THROW(q.addGradient(vec({1, 2}), {0}, 1.0, short_target), std::invalid_argument);
 }
 
-#if defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(NDEBUG)
-TEST(LinearQDeathTest, HotPathDoesNotAllocate) {
-  LinearQ q(64, 64);
-  q.parameters().setRandom();
-  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(64, 1.0 / 64);
-  Eigen::VectorXd target = Eigen::VectorXd::Zero(q.parameterSize());
-  Eigen::VectorXd values(64);
-  EXPECT_EXIT(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        double sum = q.maxValue(phi) + q.value(phi, {5});
-        q.choiceValues(phi, values);
-        q.addGradient(phi, {5}, 0.5, target);
-        std::exit(sum == sum ? 0 : 1);
-      },
-      testing::ExitedWithCode(0), "");
-}
-#else
-TEST(LinearQDeathTest, HotPathDoesNotAllocate) {
-  GTEST_SKIP() << "needs EIGEN_RUNTIME_NO_MALLOC and assertions";
-}
-#endif
 
 }  // namespace
 }  // namespace skygraph::fa

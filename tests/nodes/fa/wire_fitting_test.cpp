@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/vectors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -16,12 +18,7 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
+using test::vec;
 
 Eigen::VectorXd uniformVector(std::mt19937& rng, Eigen::Index n, double lo, double hi) {
   std::uniform_real_distribution<double> d(lo, hi);
@@ -218,32 +215,6 @@ TEST(WireFitting, RejectsBadConstruction) {
   EXPECT_THROW(wf.value(vec({0.5}), {0}), std::invalid_argument);
 }
 
-#if defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(NDEBUG)
-TEST(WireFittingDeathTest, HotPathDoesNotAllocate) {
-  RandomSetup s(31, 0.001);
-  const Eigen::VectorXd u = uniformVector(s.rng, 2, -1, 1);
-  Eigen::VectorXd target = Eigen::VectorXd::Zero(s.wf->parameterSize());
-  Eigen::VectorXd values(5);
-  const int m = s.argmaxWire();
-  s.wf->setConstraint([](int, Eigen::Ref<Eigen::VectorXd> u_i) { u_i = u_i.cwiseMin(1.0); });
-  EXPECT_EXIT(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        const double sum =
-            s.wf->maxValue(s.phi) + s.wf->value(s.phi, {-1, &u}) + s.wf->value(s.phi, {2});
-        s.wf->choiceValues(s.phi, values);
-        s.wf->addGradient(s.phi, {-1, &u}, 0.5, target);
-        s.wf->addGradient(s.phi, {m}, 0.5, target);
-        s.wf->afterUpdate();
-        std::exit(std::isfinite(sum) ? 0 : 1);
-      },
-      testing::ExitedWithCode(0), "");
-}
-#else
-TEST(WireFittingDeathTest, HotPathDoesNotAllocate) {
-  GTEST_SKIP() << "needs EIGEN_RUNTIME_NO_MALLOC and assertions";
-}
-#endif
 
 }  // namespace
 }  // namespace skygraph::fa

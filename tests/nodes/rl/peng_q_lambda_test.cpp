@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/vectors.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <initializer_list>
@@ -19,12 +21,7 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
+using test::vec;
 
 // theta_0 = (1, 0), theta_1 = (0.5, 2): at phi0 = (0.6, 0.4) Q = (0.6, 1.1), at
 // phi1 = (0.2, 0.8) Q = (0.2, 1.7), at phi2 = (1, 0) Q = (1, 0.5).
@@ -294,35 +291,6 @@ TEST(Schedules, ExponentialDecayWithFloor) {
   EXPECT_NEAR(temperature(5.0, 0.004, 0, 0.5), 5.0, kEps);
 }
 
-#if defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(NDEBUG)
-TEST(PengQLambdaDeathTest, UpdateDoesNotAllocate) {
-  fa::LinearQ q(64, 64);
-  fa::WireFitting wf(64, std::vector<Eigen::VectorXd>(64, vec({0.1, 0.2})));
-  wf.setConstraint([](int, Eigen::Ref<Eigen::VectorXd> u_i) { u_i = u_i.cwiseMin(1.0); });
-  PengQLambda now_lfa(q);
-  PengQLambda now_wf(wf);
-  PengQLambda cached_wf(wf, {.timing = ValueTiming::AtSelection});
-  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(64, 1.0 / 64);
-  const Eigen::VectorXd u = vec({0.3, -0.1});
-  EXPECT_EXIT(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        for (int i = 0; i < 10; ++i) {
-          now_lfa.update(phi, {i}, 1.0, &phi, 0.1);
-          now_wf.update(phi, {-1, &u}, 1.0, &phi, 0.1);
-          cached_wf.chose(phi, {i});
-          cached_wf.update(phi, {i}, 1.0, i == 9 ? nullptr : &phi, 0.1);
-        }
-        now_lfa.startEpisode();
-        std::exit(std::isfinite(q.parameters().sum() + wf.parameters().sum()) ? 0 : 1);
-      },
-      testing::ExitedWithCode(0), "");
-}
-#else
-TEST(PengQLambdaDeathTest, UpdateDoesNotAllocate) {
-  GTEST_SKIP() << "needs EIGEN_RUNTIME_NO_MALLOC and assertions";
-}
-#endif
 
 }  // namespace
 }  // namespace skygraph::rl

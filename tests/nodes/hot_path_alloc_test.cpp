@@ -1,0 +1,113 @@
+// The per-step and per-action paths allocate nothing: malloc is counted while they run.
+// Eigen and operator new both end in malloc, so one counter sees every heap allocation.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "nodes/action/bftrans.h"
+#include "nodes/bf/ngnet.h"
+#include "nodes/fa/linear_q.h"
+#include "nodes/fa/wire_fitting.h"
+#include "nodes/rl/peng_q_lambda.h"
+#include "sims/maze2d/maze2d_world.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+
+// glibc's own entry point, so this replacement can hand every request on.
+extern "C" void* __libc_malloc(size_t size);
+extern "C" void* malloc(size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+  return __libc_malloc(size);
+}
+
+namespace skygraph {
+namespace {
+
+template <class F>
+long mallocsDuring(F&& f) {
+  g_mallocs = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_mallocs.load();
+}
+
+TEST(HotPath, CounterSeesAnAllocation) {
+  EXPECT_GE(mallocsDuring([] {
+              Eigen::VectorXd v(1000);
+              v.setZero();
+              EXPECT_EQ(v.sum(), 0.0);
+            }),
+            1);
+}
+
+TEST(HotPath, Maze2dStepAndFeaturesAllocateNothing) {
+  maze2d::World world(maze2d::shippedLayout(0));
+  const bf::NGnet net(bf::gridAllocation(bf::maze2dGrid()));
+  Eigen::VectorXd x(2), phi(net.size());
+  world.reset();
+  const long n = mallocsDuring([&] {
+    for (int s = 0; s < 1000; ++s) {
+      world.step(Eigen::Vector2d(0.02, 0.01));
+      x = world.x();
+      net.features(x, phi);
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
+
+TEST(HotPath, LinearQLambdaUpdateAllocatesNothing) {
+  fa::LinearQ q(64, 64);
+  rl::PengQLambda learner(q);
+  Eigen::VectorXd phi = Eigen::VectorXd::Constant(64, 1.0 / 64), next = phi, values(64);
+  next[3] += 0.1;
+  learner.startEpisode();
+  const long n = mallocsDuring([&] {
+    for (int k = 0; k < 100; ++k) {
+      q.choiceValues(phi, values);
+      learner.chose(phi, {k % 64});
+      learner.update(phi, {k % 64}, 0.5, &next, 0.3);
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
+
+TEST(HotPath, WireFittingUpdateAllocatesNothing) {
+  std::vector<Eigen::VectorXd> wires;
+  for (int i = 0; i < 16; ++i) wires.push_back(Eigen::Vector2d(std::cos(i), std::sin(i)));
+  fa::WireFitting wf(64, wires);
+  rl::PengQLambda learner(wf);
+  Eigen::VectorXd phi = Eigen::VectorXd::Constant(64, 1.0 / 64), values(16);
+  const Eigen::VectorXd u = wires[2];
+  learner.startEpisode();
+  const long n = mallocsDuring([&] {
+    for (int k = 0; k < 100; ++k) {
+      wf.choiceValues(phi, values);
+      learner.chose(phi, {2, &u});
+      learner.update(phi, {2, &u}, 0.5, &phi, 0.3);
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
+
+TEST(HotPath, BFTransActionAllocatesNothing) {
+  const auto bfs = bf::gridAllocation(bf::maze2dGrid());
+  action::BFTrans bt(bfs, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(2, 2));
+  const bf::NGnet net(bfs);
+  Eigen::VectorXd x = Eigen::Vector2d(-0.8, 0.1), phi(64), q_d(2);
+  net.features(x, phi);
+  const long n = mallocsDuring([&] {
+    for (Eigen::Index k = 0; k < 64; ++k) {
+      bt.start(x, phi, 0.3, bt.q_center(k));
+      for (double t = 0; !bt.finished(t); t += 0.01) bt.reference(t + 0.01, q_d);
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
+
+}  // namespace
+}  // namespace skygraph
