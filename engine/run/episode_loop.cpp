@@ -18,7 +18,8 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
   return_ = 0;
   actions_ = 0;
   end_reason_.clear();
-  long steps = 0;
+  long& steps = steps_;
+  steps = 0;
   const double h = dt();
   g->setClock(ep, 0);
   episode_start.emit({ep});
@@ -30,6 +31,7 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
     time_ = static_cast<double>(steps) * h;
     g->setClock(ep, steps);
     if (g->hasPending()) g->applyPending();
+    if (hook_) hook_();
     if (!end_reason_.empty()) break;
     if (max_time() > 0 && time_ >= max_time() - 1e-9 * h) end_reason_ = "max_time";
     if (max_steps() > 0 && steps >= max_steps()) end_reason_ = "max_steps";

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 
 #include "engine/core/module.h"
 #include "engine/core/registry.h"
@@ -23,6 +24,12 @@ class EpisodeLoop final : public Module {
   EpisodeResult runEpisode(long episode);
   // Ends the episode in progress at the next safe point (the second Ctrl-C of a run).
   void requestStop() { stop_.store(true); }
+  void clearStop() { stop_.store(false); }
+  // Called at every safe point, after each control step: where a viewer pauses, steps one
+  // action at a time, or slows a run to real time. Empty for headless runs.
+  void setSafePointHook(std::function<void()> hook) { hook_ = std::move(hook); }
+  long stepsDone() const { return steps_; }
+  long actionsDone() const { return actions_; }
 
   Param<double> dt{this, "dt", 0.01, "Length of a control step.", {.min = 1e-9, .unit = "s"}};
   Param<double> max_time{this, "max_time", 0.0,
@@ -57,7 +64,9 @@ class EpisodeLoop final : public Module {
   double return_ = 0;
   long actions_ = 0;
   std::string end_reason_;
+  long steps_ = 0;
   std::atomic<bool> stop_{false};
+  std::function<void()> hook_;
 };
 
 }  // namespace skygraph
