@@ -28,5 +28,12 @@ add_subdirectory(engine)
 add_subdirectory(sims)
 add_subdirectory(nodes)
 
+option(SKYGRAPH_BUILD_APP "Build the Qt workbench (needs Qt 6 and QCustomPlot)" ON)
+if(SKYGRAPH_BUILD_APP)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Svg PrintSupport Test)
+  find_package(QCustomPlotQt6 REQUIRED)
+  add_subdirectory(app)
+endif()
+
 enable_testing()
 add_subdirectory(tests)

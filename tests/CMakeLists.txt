@@ -19,3 +19,21 @@ skygraph_test_suite(sims_tests ${CMAKE_CURRENT_SOURCE_DIR}/sims/*.cpp)
 skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
 
 add_subdirectory(bench)
+
+# The app's QtTest suites, one executable per file, on Qt's offscreen platform.
+if(SKYGRAPH_BUILD_APP)
+  file(GLOB_RECURSE app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+  foreach(src ${app_tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(app_${name} ${src})
+    target_link_libraries(app_${name} PRIVATE skygraph_app Qt6::Test)
+    set_target_properties(app_${name} PROPERTIES AUTOMOC ON)
+    target_compile_definitions(app_${name} PRIVATE
+      SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      SKYGRAPH_APP_BINARY="$<TARGET_FILE:skygraph>")
+    add_test(NAME app.${name} COMMAND app_${name})
+    set_tests_properties(app.${name} PROPERTIES
+      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=/tmp;HOME=${CMAKE_BINARY_DIR}/app-test-home"
+      TIMEOUT 300)
+  endforeach()
+endif()

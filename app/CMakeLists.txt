@@ -1,0 +1,24 @@
+# The workbench: Qt 6 Widgets and QCustomPlot. The GUI edits graphs and draws what the engine
+# publishes; it computes no learning update.
+set(CMAKE_AUTOMOC ON)
+
+add_library(skygraph_app STATIC
+  document/graph_document.cpp
+  document/commands.cpp
+  inspector/inspector.cpp
+  run/run_controller.cpp
+  run/maze_sampler.cpp
+  window/main_window.cpp
+)
+file(GLOB app_view_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/canvas/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/maze/*.cpp)
+target_sources(skygraph_app PRIVATE ${app_view_sources})
+# The engine's Signal::emit() is a method; Qt's `emit` keyword macro would erase it.
+target_compile_definitions(skygraph_app PUBLIC QCUSTOMPLOT_USE_LIBRARY QT_NO_EMIT)
+target_link_libraries(skygraph_app PUBLIC
+  skygraph_nodes Qt6::Widgets Qt6::Svg Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
+
+add_executable(skygraph main.cpp)
+target_link_libraries(skygraph PRIVATE skygraph_app)

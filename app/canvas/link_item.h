@@ -1,0 +1,48 @@
+// A link on the canvas: a cubic Bezier curve from an out-port or signal to an in-port or slot,
+// colored by the value type it carries, dashed for events.
+#pragma once
+
+#include <QGraphicsPathItem>
+
+#include "app/document/graph_document.h"
+
+namespace skygraph::app {
+
+class PortItem;
+
+class LinkItem : public QGraphicsPathItem {
+ public:
+  enum { Type = UserType + 3 };
+
+  // Attaches itself to both ports, and detaches in its destructor.
+  LinkItem(const DocLink& link, PortItem* from, PortItem* to);
+  ~LinkItem() override;
+
+  int type() const override { return Type; }
+  QRectF boundingRect() const override;
+  QPainterPath shape() const override;
+  void paint(QPainter* painter, const QStyleOptionGraphicsItem* option, QWidget* widget) override;
+
+  const DocLink& link() const { return link_; }
+  void setLink(const DocLink& link);  // after a rename
+  PortItem* from() const { return from_; }
+  PortItem* to() const { return to_; }
+
+  void updatePath();
+
+  // The curve between two points that leaves `a` to the right and enters `b` from the left;
+  // the rubber band that follows the mouse is drawn with it.
+  static QPainterPath curve(const QPointF& a, const QPointF& b);
+  // From `a` round under everything down to `below`, into `b` from the left.
+  static QPainterPath loopBelow(const QPointF& a, const QPointF& b, qreal below);
+  static QPen linkPen(const QColor& color, bool event);
+
+ private:
+  void refreshToolTip();
+
+  DocLink link_;
+  PortItem* from_;
+  PortItem* to_;
+};
+
+}  // namespace skygraph::app

@@ -1,0 +1,287 @@
+#include "app/document/graph_document.h"
+
+#include <QFileInfo>
+
+#include "engine/core/graph.h"
+#include "engine/core/link_check.h"
+#include "engine/file/graph_file.h"
+#include "engine/run/atomic_file.h"
+
+namespace skygraph::app {
+
+GraphDocument::GraphDocument(const NodeRegistry& registry, QObject* parent)
+    : QObject(parent), registry_(registry) {}
+
+namespace {
+
+std::string str(const QString& s) { return s.toStdString(); }
+QString qstr(const std::string& s) { return QString::fromStdString(s); }
+
+}  // namespace
+
+Json GraphDocument::toJson() const {
+  Json doc = rest_;
+  doc["skygraph"] = kGraphFormatVersion;
+  if (!params_.empty()) doc["params"] = params_;
+  Json nodes = Json::array();
+  Json layout = Json::object();
+  for (const DocNode& n : nodes_) {
+    Json j = {{"id", str(n.id)}, {"type", str(n.type)}};
+    if (!n.params.empty()) j["params"] = n.params;
+    nodes.push_back(std::move(j));
+    layout[str(n.id)] = {{"x", n.pos.x()}, {"y", n.pos.y()}};
+  }
+  doc["nodes"] = std::move(nodes);
+  Json links = Json::array();
+  for (const DocLink& l : links_) links.push_back({{"from", str(l.from)}, {"to", str(l.to)}});
+  doc["links"] = std::move(links);
+  Json ui = doc.contains("ui") && doc["ui"].is_object() ? doc["ui"] : Json::object();
+  ui["nodes"] = std::move(layout);
+  doc["ui"] = std::move(ui);
+  return doc;
+}
+
+void GraphDocument::fromJson(const Json& doc) {
+  nodes_.clear();
+  links_.clear();
+  params_ = Json::object();
+  rest_ = Json::object();
+  if (doc.is_object()) {
+    for (const auto& [key, value] : doc.items())
+      if (key != "nodes" && key != "links" && key != "params" && key != "skygraph") rest_[key] = value;
+    if (doc.contains("params") && doc["params"].is_object()) params_ = doc["params"];
+    const Json* layout = nullptr;
+    if (doc.contains("ui") && doc["ui"].is_object() && doc["ui"].contains("nodes") &&
+        doc["ui"]["nodes"].is_object())
+      layout = &doc["ui"]["nodes"];
+    int i = 0;
+    if (doc.contains("nodes") && doc["nodes"].is_array()) {
+      for (const Json& n : doc["nodes"]) {
+        if (!n.is_object()) continue;
+        DocNode d;
+        d.id = qstr(n.value("id", std::string()));
+        d.type = qstr(n.value("type", std::string()));
+        if (n.contains("params") && n["params"].is_object()) d.params = n["params"];
+        // Files written by hand have no layout: lay them out in rows until the user moves them.
+        d.pos = QPointF(260.0 * (i % 4), 180.0 * (i / 4));
+        if (layout && layout->contains(str(d.id))) {
+          const Json& p = (*layout)[str(d.id)];
+          if (p.is_object() && p.contains("x") && p.contains("y") && p["x"].is_number() &&
+              p["y"].is_number())
+            d.pos = QPointF(p["x"].get<double>(), p["y"].get<double>());
+        }
+        nodes_.push_back(std::move(d));
+        ++i;
+      }
+    }
+    if (doc.contains("links") && doc["links"].is_array())
+      for (const Json& l : doc["links"])
+        if (l.is_object() && l.contains("from") && l.contains("to") && l["from"].is_string() &&
+            l["to"].is_string())
+          links_.push_back({qstr(l["from"]), qstr(l["to"])});
+    if (!layout) layOut();
+  }
+  dirty_ = false;
+  Q_EMIT reset();
+  Q_EMIT dirtyChanged(false);
+}
+
+void GraphDocument::layOut() {
+  // Columns by the longest chain of links leading to each node, so that data and events flow
+  // left to right; a cycle just stops deepening after as many rounds as there are nodes.
+  QHash<QString, int> column;
+  for (const DocNode& n : nodes_) column[n.id] = 0;
+  for (size_t round = 0; round < nodes_.size(); ++round) {
+    bool moved = false;
+    for (const DocLink& l : links_) {
+      const QString a = l.from.section('.', 0, 0), b = l.to.section('.', 0, 0);
+      if (a == b || !column.contains(a) || !column.contains(b)) continue;
+      if (column[b] < column[a] + 1 && column[a] + 1 < static_cast<int>(nodes_.size())) {
+        column[b] = column[a] + 1;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+  QHash<int, int> rows;
+  for (DocNode& n : nodes_) {
+    const int c = column[n.id];
+    n.pos = QPointF(280.0 * c, 200.0 * rows[c]++);
+  }
+}
+
+void GraphDocument::clear() {
+  path_.clear();
+  fromJson(Json{{"skygraph", kGraphFormatVersion}, {"name", "untitled"}});
+}
+
+QString GraphDocument::load(const QString& path) {
+  std::string text;
+  const std::string err = readGraphSource(str(path), JsonLimits{}, text);
+  if (!err.empty()) return qstr(err);
+  JsonSource src;
+  JsonError jerr;
+  if (!parseJsonSource(text, JsonLimits{}, src, jerr))
+    return QString("%1:%2:%3: malformed JSON: %4")
+        .arg(path)
+        .arg(jerr.pos.line)
+        .arg(jerr.pos.column)
+        .arg(qstr(jerr.message));
+  if (!src.value.is_object()) return path + ": a graph file must be a JSON object";
+  fromJson(src.value);
+  path_ = path;
+  return {};
+}
+
+QString GraphDocument::save(const QString& path) {
+  const std::string e = writeFileAtomically(str(path), toJson().dump(2) + "\n");
+  if (!e.empty()) return qstr(e);
+  path_ = path;
+  setClean();
+  return {};
+}
+
+const DocNode* GraphDocument::node(const QString& id) const {
+  const int i = nodeIndex(id);
+  return i < 0 ? nullptr : &nodes_[static_cast<size_t>(i)];
+}
+
+int GraphDocument::nodeIndex(const QString& id) const {
+  for (size_t i = 0; i < nodes_.size(); ++i)
+    if (nodes_[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+QString GraphDocument::name() const { return qstr(rest_.value("name", std::string())); }
+QString GraphDocument::description() const {
+  return qstr(rest_.value("description", std::string()));
+}
+
+QString GraphDocument::freshId(const QString& base) const {
+  QString clean;
+  for (QChar c : base)
+    if (c.isLetterOrNumber() || c == '_' || c == '-') clean += c;
+  if (clean.isEmpty()) clean = "node";
+  if (!node(clean)) return clean;
+  for (int i = 2;; ++i)
+    if (!node(clean + QString::number(i))) return clean + QString::number(i);
+}
+
+std::optional<QString> GraphDocument::checkLink(const QString& from, const QString& to) const {
+  std::string fn, fp, tn, tp;
+  if (!splitPortLabel(str(from), fn, fp) || !splitPortLabel(str(to), tn, tp))
+    return QString("a port is named \"node.port\"");
+  const DocNode* a = node(qstr(fn));
+  const DocNode* b = node(qstr(tn));
+  if (!a || !b) return QString("no such node");
+  const NodeType* ta = registry_.find(str(a->type));
+  const NodeType* tb = registry_.find(str(b->type));
+  if (!ta || !tb) return QString("unknown node type");
+  const PortSpec* pa = ta->port(fp);
+  const PortSpec* pb = tb->port(tp);
+  if (!pa) return QString("'%1' has no port '%2'").arg(a->id, qstr(fp));
+  if (!pb) return QString("'%1' has no port '%2'").arg(b->id, qstr(tp));
+  int existing = 0;
+  for (const DocLink& l : links_) {
+    if (l.from == from && l.to == to) return QString("'%1' and '%2' are linked already").arg(from, to);
+    existing += l.to == to;
+  }
+  if (auto e = skygraph::checkLink({str(from), pa, 0}, {str(to), pb, existing})) return qstr(*e);
+  return std::nullopt;
+}
+
+Problems GraphDocument::validate() const {
+  const QString label = path_.isEmpty() ? QString("untitled") : path_;
+  const std::string dir = path_.isEmpty() ? std::string(".") : str(QFileInfo(path_).absolutePath());
+  return loadGraphText(toJson().dump(2), str(label), dir, registry_).problems;
+}
+
+void GraphDocument::touch() {
+  const bool was = dirty_;
+  dirty_ = true;
+  Q_EMIT changed();
+  if (!was) Q_EMIT dirtyChanged(true);
+}
+
+void GraphDocument::setClean() {
+  if (!dirty_) return;
+  dirty_ = false;
+  Q_EMIT dirtyChanged(false);
+}
+
+void GraphDocument::insertNode(const DocNode& n, int index) {
+  if (index < 0 || index > static_cast<int>(nodes_.size())) index = static_cast<int>(nodes_.size());
+  nodes_.insert(nodes_.begin() + index, n);
+  Q_EMIT nodeAdded(n.id);
+  touch();
+}
+
+void GraphDocument::removeNode(const QString& id) {
+  const int i = nodeIndex(id);
+  if (i < 0) return;
+  nodes_.erase(nodes_.begin() + i);
+  Q_EMIT nodeRemoved(id);
+  touch();
+}
+
+void GraphDocument::moveNode(const QString& id, const QPointF& pos) {
+  const int i = nodeIndex(id);
+  if (i < 0) return;
+  nodes_[static_cast<size_t>(i)].pos = pos;
+  Q_EMIT nodeMoved(id);
+  touch();
+}
+
+void GraphDocument::setParam(const QString& id, const QString& name, const Json& value) {
+  const int i = nodeIndex(id);
+  if (i < 0) return;
+  Json& p = nodes_[static_cast<size_t>(i)].params;
+  if (value.is_null())
+    p.erase(str(name));
+  else
+    p[str(name)] = value;
+  Q_EMIT paramChanged(id, name);
+  touch();
+}
+
+void GraphDocument::renameNode(const QString& id, const QString& new_id) {
+  const int i = nodeIndex(id);
+  if (i < 0 || node(new_id)) return;
+  nodes_[static_cast<size_t>(i)].id = new_id;
+  auto fix = [&](QString& label) {
+    if (label.startsWith(id + ".")) label = new_id + label.mid(id.size());
+  };
+  for (DocLink& l : links_) {
+    fix(l.from);
+    fix(l.to);
+  }
+  Q_EMIT nodeRenamed(id, new_id);
+  touch();
+}
+
+void GraphDocument::insertLink(const DocLink& l, int index) {
+  if (index < 0 || index > static_cast<int>(links_.size())) index = static_cast<int>(links_.size());
+  links_.insert(links_.begin() + index, l);
+  Q_EMIT linkAdded(l);
+  touch();
+}
+
+void GraphDocument::removeLink(const DocLink& l) {
+  auto it = std::find(links_.begin(), links_.end(), l);
+  if (it == links_.end()) return;
+  links_.erase(it);
+  Q_EMIT linkRemoved(l);
+  touch();
+}
+
+void GraphDocument::setGraphParam(const QString& name, const Json& value) {
+  Json& decl = params_[str(name)];
+  if (decl.is_object())
+    decl["value"] = value;
+  else
+    decl = value;
+  Q_EMIT graphParamChanged(name);
+  touch();
+}
+
+}  // namespace skygraph::app

@@ -1,0 +1,114 @@
+// The graph being edited: nodes with their parameters and canvas positions, links, graph
+// parameters, and whatever else the file holds (composites, description, run settings), kept
+// so that saving changes only what the user changed. No widget code: the canvas and the
+// inspector are views of it, and every change goes through an undoable command (commands.h).
+#pragma once
+
+#include <QObject>
+#include <QPointF>
+#include <QString>
+#include <optional>
+#include <vector>
+
+#include "engine/core/json_value.h"
+#include "engine/core/registry.h"
+#include "engine/file/problems.h"
+
+namespace skygraph::app {
+
+struct DocNode {
+  QString id;
+  QString type;
+  Json params = Json::object();  // only the values the file sets; defaults come from the registry
+  QPointF pos;
+};
+
+struct DocLink {
+  QString from;  // "node.port"
+  QString to;
+  bool operator==(const DocLink& o) const { return from == o.from && to == o.to; }
+};
+
+class GraphDocument : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit GraphDocument(const NodeRegistry& registry, QObject* parent = nullptr);
+
+  const NodeRegistry& registry() const { return registry_; }
+
+  // The engine's graph format; layout goes to "ui" only, so headless runs ignore it.
+  Json toJson() const;
+  // Replaces everything. A document that the engine would refuse still opens: its problems are
+  // listed by validate(), nothing is thrown away.
+  void fromJson(const Json& doc);
+  void clear();
+  // Places every node in columns that follow the links (for files without a layout).
+  void layOut();
+
+  // Reading and writing files. Returns an error text, empty on success. save() writes
+  // atomically and marks the document clean.
+  QString load(const QString& path);
+  QString save(const QString& path);
+  const QString& path() const { return path_; }
+
+  const std::vector<DocNode>& nodes() const { return nodes_; }
+  const DocNode* node(const QString& id) const;
+  int nodeIndex(const QString& id) const;
+  const std::vector<DocLink>& links() const { return links_; }
+  const Json& graphParams() const { return params_; }
+  QString name() const;
+  QString description() const;
+
+  // An id not used yet, from a type name: "learner", "learner2", ...
+  QString freshId(const QString& base) const;
+
+  // Why from -> to may not be linked (the engine's one rule, engine/core/link_check.h), or
+  // nothing. Knows node types, so it works before any module exists.
+  std::optional<QString> checkLink(const QString& from, const QString& to) const;
+
+  // Everything the engine's loader finds wrong, at once.
+  Problems validate() const;
+
+  // Raw edits; the undo commands call these, and each emits its signal.
+  void insertNode(const DocNode& n, int index = -1);
+  void removeNode(const QString& id);  // the node only: its links go first, by command
+  void moveNode(const QString& id, const QPointF& pos);
+  void setParam(const QString& id, const QString& name, const Json& value);  // null: unset
+  void renameNode(const QString& id, const QString& new_id);  // links follow
+  void insertLink(const DocLink& l, int index = -1);
+  void removeLink(const DocLink& l);
+  void setGraphParam(const QString& name, const Json& value);  // the value, help kept
+
+  bool isDirty() const { return dirty_; }
+  void setClean();
+  void markDirty() { touch(); }
+
+ signals:
+  void nodeAdded(const QString& id);
+  void nodeRemoved(const QString& id);
+  void nodeMoved(const QString& id);
+  void nodeRenamed(const QString& old_id, const QString& new_id);
+  void paramChanged(const QString& id, const QString& name);
+  void linkAdded(const skygraph::app::DocLink& link);
+  void linkRemoved(const skygraph::app::DocLink& link);
+  void graphParamChanged(const QString& name);
+  void reset();    // after fromJson()/clear(): rebuild every view
+  void changed();  // after any edit
+  void dirtyChanged(bool dirty);
+
+ private:
+  void touch();
+
+  const NodeRegistry& registry_;
+  std::vector<DocNode> nodes_;
+  std::vector<DocLink> links_;
+  Json params_ = Json::object();
+  Json rest_ = Json::object();  // every other top-level key, kept as it was
+  QString path_;
+  bool dirty_ = false;
+};
+
+}  // namespace skygraph::app
+
+Q_DECLARE_METATYPE(skygraph::app::DocLink)

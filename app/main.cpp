@@ -1,0 +1,96 @@
+// skygraph: the workbench. Draw a graph, run it, watch it learn.
+//   skygraph [GRAPH] [--run-episodes N] [--seed S] [--screenshot FILE.png]
+//            [--screenshot-plot FILE.png] [--screenshot-maze FILE.png] [--theme light|dark]
+// With --run-episodes, the graph runs N episodes flat out; the screenshots are taken when they
+// are done, and then the program exits (0 on success): the scripted mode for docs and tests.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QTimer>
+#include <cstdio>
+
+#include "app/maze/maze_view.h"
+#include "app/plots/learning_curve.h"
+#include "app/window/main_window.h"
+#include "nodes/register_all.h"
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("SkyGraph");
+  QApplication::setOrganizationName("SkyGraph");
+  QApplication::setApplicationVersion("0.1.0");
+
+  QCommandLineParser cli;
+  cli.setApplicationDescription("SkyGraph: a workbench for modular robot learning.");
+  cli.addHelpOption();
+  cli.addVersionOption();
+  cli.addPositionalArgument("graph", "A graph file to open.");
+  QCommandLineOption episodes("run-episodes", "Run N episodes, then take the screenshots and exit.", "N");
+  QCommandLineOption seed("seed", "The run's seed.", "S", "1");
+  QCommandLineOption shot("screenshot", "Save a picture of the whole window.", "FILE.png");
+  QCommandLineOption shot_plot("screenshot-plot", "Save the learning curve alone.", "FILE.png");
+  QCommandLineOption shot_maze("screenshot-maze", "Save the maze view alone.", "FILE.png");
+  QCommandLineOption theme("theme", "light or dark.", "NAME");
+  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, theme});
+  cli.process(app);
+
+  const bool scripted = cli.isSet(episodes) || cli.isSet(shot) || cli.isSet(shot_plot) ||
+                        cli.isSet(shot_maze);
+  skygraph::NodeRegistry registry;
+  skygraph::registerAllNodes(registry);
+  skygraph::app::MainWindow window(registry, {.offer_recovery = !scripted});
+  if (cli.isSet(theme)) window.setTheme(cli.value(theme));
+  window.setSeed(cli.value(seed).toInt());
+  window.resize(1600, 1000);
+  window.show();
+
+  const QStringList files = cli.positionalArguments();
+  if (!files.isEmpty() && !window.openFile(files.front()) && scripted) {
+    std::fprintf(stderr, "skygraph: cannot open %s\n", qPrintable(files.front()));
+    return 2;
+  }
+  if (!scripted) return QApplication::exec();
+
+  bool ok = false;
+  const long n = cli.value(episodes).toLong(&ok);
+  if (cli.isSet(episodes) && (!ok || n < 1)) {
+    std::fprintf(stderr, "skygraph: --run-episodes needs a whole number >= 1\n");
+    return 2;
+  }
+  int code = 0;
+  auto finish = [&] {
+    window.repaint();
+    auto save = [&](bool set, const QString& path, auto&& grab) {
+      if (set && !grab(path)) {
+        std::fprintf(stderr, "skygraph: cannot write %s\n", qPrintable(path));
+        code = 3;
+      }
+    };
+    save(cli.isSet(shot), cli.value(shot), [&](const QString& p) { return window.grab().save(p); });
+    save(cli.isSet(shot_plot), cli.value(shot_plot),
+         [&](const QString& p) { return window.plot()->exportPng(p, 1200, 700); });
+    save(cli.isSet(shot_maze), cli.value(shot_maze),
+         [&](const QString& p) { return window.mazeView()->exportPng(p, 900); });
+    QApplication::exit(code);
+  };
+  if (cli.isSet(episodes)) {
+    auto* runner = window.runner();
+    QObject::connect(runner, &skygraph::app::RunController::stateChanged, &app,
+                     [&](skygraph::app::RunController::State s) {
+                       if (s == skygraph::app::RunController::State::Finished)
+                         QTimer::singleShot(300, &app, finish);  // let the last plot update land
+                       if (s == skygraph::app::RunController::State::Failed) {
+                         code = 3;
+                         QTimer::singleShot(0, &app, finish);
+                       }
+                     });
+    QTimer::singleShot(0, &app, [&] {
+      if (!window.startRun(n)) {
+        std::fprintf(stderr, "skygraph: the graph has problems and cannot run\n");
+        QApplication::exit(2);
+      }
+    });
+  } else {
+    QTimer::singleShot(500, &app, finish);
+  }
+  return QApplication::exec();
+}

@@ -1,0 +1,67 @@
+// What MazeView draws: one moment of a Maze2D task and the agent learning it, as plain data so
+// that the view needs nothing from the engine. Coordinates are the task's own, on the plane
+// [-half_size, half_size]^2 (half_size 1 in the thesis), y up.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace skygraph::app {
+
+// A Gaussian basis function, drawn as its 1-sigma ellipse.
+struct BfEllipse {
+  std::array<double, 2> center{};
+  std::array<double, 4> covariance{};  // row-major 2x2, symmetric
+};
+
+// Greedy action at a point: the direction (and relative size) of the best action there.
+struct GreedyArrow {
+  double x = 0.0;
+  double y = 0.0;
+  double dx = 0.0;
+  double dy = 0.0;
+};
+
+struct MazeSnapshot {
+  std::vector<std::array<double, 4>> walls;  // segments x1, y1, x2, y2
+  std::array<double, 2> start{};
+  std::array<double, 2> goal{};
+  double goal_radius = 0.15;
+  double half_size = 1.0;
+
+  // Wind of the thesis' eq. B.1: radially outward from the origin, none inside rho_w1,
+  // strength w1 (displacement per control step) for rho_w1 <= |x| < rho_w2, w2 beyond.
+  double rho_w1 = 0.5;
+  double rho_w2 = 1.0;
+  double w1 = 0.01;
+  double w2 = 0.08;
+
+  std::vector<BfEllipse> bfs;
+  std::vector<std::array<double, 2>> targets;     // DCOB target points
+  std::vector<std::array<double, 2>> trajectory;  // robot positions of the current episode
+
+  // V(x) = max_a Q(x, a) sampled at cell centers of an nx by ny grid over the plane, row-major
+  // with row 0 at the bottom (lowest y): values[iy * value_nx + ix]. NaN cells are left blank.
+  int value_nx = 0;
+  int value_ny = 0;
+  std::vector<double> values;
+
+  std::vector<GreedyArrow> arrows;
+  std::optional<std::array<double, 2>> robot;
+
+  int episode = -1;  // no caption part when negative
+  double episode_return = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Eq. B.1 at (x, y).
+inline std::array<double, 2> windAt(const MazeSnapshot& m, double x, double y) {
+  const double r = std::hypot(x, y);
+  if (r < m.rho_w1 || r == 0.0) return {0.0, 0.0};
+  const double w = r < m.rho_w2 ? m.w1 : m.w2;
+  return {x / r * w, y / r * w};
+}
+
+}  // namespace skygraph::app

@@ -1,0 +1,132 @@
+#include "app/run/maze_sampler.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "nodes/action/dcob_node.h"
+#include "nodes/action/radial_node.h"
+#include "nodes/bf/ngnet_node.h"
+#include "nodes/fa/fa_nodes.h"
+#include "sims/maze2d/maze2d_node.h"
+
+namespace skygraph::app {
+
+namespace {
+
+double wallClock() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+const bf::NGnet* network(Module* bf) {
+  if (!bf) return nullptr;
+  return &static_cast<OutPort<bf::NGnet>*>(bf->port("bfs"))->get();
+}
+
+}  // namespace
+
+void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
+  located_ = true;
+  episode_now_ = &static_cast<OutPort<int>*>(loop.port("episode"))->get();
+  return_now_ = &static_cast<OutPort<double>*>(loop.port("return"))->get();
+  for (const auto& m : g.modules()) {
+    if (auto* z = dynamic_cast<Maze2D*>(m.get()); z && !maze_) maze_ = z;
+    if (dynamic_cast<NGnetNode*>(m.get()) && !bf_) bf_ = m.get();
+    if ((dynamic_cast<DCOBNode*>(m.get()) || dynamic_cast<WFDCOBNode*>(m.get()) ||
+         dynamic_cast<RadialActionsNode*>(m.get()) || dynamic_cast<RadialWiresNode*>(m.get())) &&
+        !action_)
+      action_ = m.get();
+    if (PortBase* p = m->port("avf"); p && p->kind() == PortKind::DataOut && !q_)
+      q_ = &static_cast<OutPort<fa::ActionValueFunction*>*>(p)->get();
+  }
+  if (!maze_) return;
+  x_ = &maze_->state.get();
+  const maze2d::Layout& l = maze_->world().layout();
+  for (const auto& w : l.walls) base_.walls.push_back({w.p1.x(), w.p1.y(), w.p2.x(), w.p2.y()});
+  base_.start = {l.start.x(), l.start.y()};
+  base_.goal = {l.goal.x(), l.goal.y()};
+  base_.goal_radius = l.goal_radius;
+  base_.half_size = l.plane.x1_max;
+  if (!maze_->world().options().windless) {
+    base_.rho_w1 = l.wind.rho_w1;
+    base_.rho_w2 = l.wind.rho_w2;
+    base_.w1 = l.wind.w1;
+    base_.w2 = l.wind.w2;
+  } else {
+    base_.w1 = base_.w2 = 0;
+  }
+  if (const bf::NGnet* net = network(bf_); net && net->dimension() == 2) {
+    for (const auto& b : net->bfs())
+      base_.bfs.push_back({{b.mu[0], b.mu[1]}, {b.sigma(0, 0), b.sigma(0, 1), b.sigma(1, 0), b.sigma(1, 1)}});
+    if (dynamic_cast<DCOBNode*>(action_) || dynamic_cast<WFDCOBNode*>(action_))
+      for (const auto& b : net->bfs()) base_.targets.push_back({b.mu[0], b.mu[1]});
+  }
+}
+
+void MazeSampler::fillValues(MazeSnapshot& s) {
+  const bf::NGnet* net = network(bf_);
+  if (!net || !q_ || !*q_ || net->dimension() != 2) return;
+  const fa::ActionValueFunction& q = **q_;
+  if (q.featureSize() != net->size()) return;
+  Eigen::VectorXd x(2), phi, values;
+  const int n = 24;
+  s.value_nx = s.value_ny = n;
+  s.values.resize(static_cast<size_t>(n * n));
+  const double h = s.half_size;
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) {
+      x << -h + (ix + 0.5) * 2 * h / n, -h + (iy + 0.5) * 2 * h / n;
+      net->features(x, phi);
+      s.values[static_cast<size_t>(iy * n + ix)] = q.maxValue(phi);
+    }
+  // Greedy arrows: where the best action of each region leads.
+  const int m = 10;
+  for (int iy = 0; iy < m; ++iy)
+    for (int ix = 0; ix < m; ++ix) {
+      x << -h + (ix + 0.5) * 2 * h / m, -h + (iy + 0.5) * 2 * h / m;
+      net->features(x, phi);
+      q.choiceValues(phi, values);
+      Eigen::Index best = 0;
+      values.maxCoeff(&best);
+      Eigen::Vector2d d = Eigen::Vector2d::Zero();
+      if (auto* dcob = dynamic_cast<DCOBNode*>(action_)) {
+        const auto k = best / static_cast<Eigen::Index>(std::max<size_t>(1, dcob->interval_factors().size()));
+        if (k < net->size()) d = net->bfs()[static_cast<size_t>(k)].mu - x;
+      } else if (dynamic_cast<WFDCOBNode*>(action_) || dynamic_cast<RadialWiresNode*>(action_)) {
+        Eigen::VectorXd u;
+        q.choiceAction(static_cast<int>(best), u);
+        if (u.size() == 3) d = Eigen::Vector2d(u[1], u[2]) - x;
+        if (u.size() == 2) d = Eigen::Vector2d(u[0], u[1]);
+      } else if (auto* radial = dynamic_cast<RadialActionsNode*>(action_)) {
+        const double a = 2 * M_PI * static_cast<double>(best) / radial->directions();
+        d = Eigen::Vector2d(-std::sin(a), std::cos(a));
+      }
+      if (d.norm() > 0) d *= 0.07 / d.norm();
+      s.arrows.push_back({x[0], x[1], d[0], d[1]});
+    }
+}
+
+std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, bool settled,
+                                                double period_s) {
+  if (!located_) locate(g, loop);
+  if (!maze_) return std::nullopt;
+  const long ep = *episode_now_;
+  const bool new_episode = ep != episode_ && !settled;
+  if (new_episode) {
+    episode_ = ep;
+    trajectory_.clear();
+  }
+  const Eigen::VectorXd& x = *x_;
+  if (!settled) trajectory_.push_back({x[0], x[1]});
+  const double now = wallClock();
+  if (!settled && !new_episode && now - last_emit_ < period_s) return std::nullopt;
+  last_emit_ = now;
+  MazeSnapshot s = base_;
+  s.trajectory = trajectory_;
+  s.robot = std::array<double, 2>{x[0], x[1]};
+  s.episode = static_cast<int>(ep);
+  s.episode_return = *return_now_;
+  fillValues(s);
+  return s;
+}
+
+}  // namespace skygraph::app

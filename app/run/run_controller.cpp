@@ -1,0 +1,204 @@
+#include "app/run/run_controller.h"
+
+#include <chrono>
+
+#include "engine/core/run_failure.h"
+#include "engine/file/graph_file.h"
+
+namespace skygraph::app {
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Forwards the graph's events (structure changes, warnings) to the GUI thread.
+class Forwarder final : public GraphListener {
+ public:
+  explicit Forwarder(RunController* c) : c_(c) {}
+  void onGraphEvent(const Json& e) override {
+    const QString text = QString::fromStdString(e.dump());
+    QMetaObject::invokeMethod(c_, [c = c_, text] { Q_EMIT c->graphEvent(text); }, Qt::QueuedConnection);
+  }
+
+ private:
+  RunController* c_;
+};
+
+}  // namespace
+
+RunController::RunController(const NodeRegistry& registry, QObject* parent)
+    : QObject(parent), registry_(registry) {
+  qRegisterMetaType<skygraph::app::RunController::State>("skygraph::app::RunController::State");
+}
+
+RunController::~RunController() { stop(); }
+
+QString RunController::load(const Json& graph, const QString& label, const QString& dir,
+                            std::uint64_t seed, long episodes) {
+  stop();
+  LoadOptions lo;
+  lo.seed = seed;
+  LoadResult r = loadGraphText(graph.dump(), label.toStdString(), dir.toStdString(), registry_, lo);
+  if (!r.ok()) return QString::fromStdString(formatProblems(r.problems));
+  EpisodeLoop* loop = nullptr;
+  for (const auto& m : r.graph->modules())
+    if (auto* l = dynamic_cast<EpisodeLoop*>(m.get())) loop = l;
+  try {
+    r.graph->resetAll();
+  } catch (const RunFailure& f) {
+    return QString("module '%1': %2").arg(QString::fromStdString(f.moduleId()), f.what());
+  }
+  graph_ = std::move(r.graph);
+  loop_ = loop;
+  listener_ = std::make_unique<Forwarder>(this);
+  graph_->addListener(listener_.get());
+  loop_->setSafePointHook([this] { safePoint(); });
+  target_ = episodes;
+  done_ = 0;
+  mode_ = Mode::Pause;
+  quit_ = false;
+  run_wall_start_ = now();
+  setState(State::Paused);
+  thread_ = std::thread([this] { threadMain(); });
+  return {};
+}
+
+void RunController::setState(State s) {
+  if (state_.exchange(s) == s) return;
+  QMetaObject::invokeMethod(this, [this, s] { Q_EMIT stateChanged(s); }, Qt::QueuedConnection);
+}
+
+void RunController::run() {
+  std::lock_guard lock(mutex_);
+  mode_ = Mode::Run;
+  wake_.notify_all();
+}
+
+void RunController::pause() {
+  std::lock_guard lock(mutex_);
+  mode_ = Mode::Pause;
+}
+
+void RunController::stepEpisode() {
+  std::lock_guard lock(mutex_);
+  mode_ = Mode::Episode;
+  wake_.notify_all();
+}
+
+void RunController::stepAction() {
+  std::lock_guard lock(mutex_);
+  mode_ = Mode::Action;
+  // Between episodes the next one starts counting from 0.
+  action_mark_ = loop_ && in_episode_ ? loop_->actionsDone() : 0;
+  wake_.notify_all();
+}
+
+void RunController::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+    if (loop_) loop_->requestStop();
+    wake_.notify_all();
+  }
+  if (thread_.joinable()) thread_.join();
+  if (graph_ && listener_) graph_->removeListener(listener_.get());
+  graph_.reset();
+  loop_ = nullptr;
+  if (state_.load() != State::Failed) setState(State::Idle);
+}
+
+void RunController::inspect(std::function<void(Graph&)> f) {
+  std::unique_lock lock(mutex_);
+  if (!graph_) return;
+  if (!thread_.joinable() || state_.load() != State::Running) {
+    // The engine thread waits in waitWhilePaused() with the mutex released; holding it here
+    // keeps it waiting while we read.
+    f(*graph_);
+    return;
+  }
+  inspections_.push_back(std::move(f));
+}
+
+void RunController::post(StructureChange change) {
+  if (graph_) graph_->post(std::move(change));
+}
+
+void RunController::waitWhilePaused(std::unique_lock<std::mutex>& lock) {
+  while (!quit_ && mode_ == Mode::Pause) {
+    setState(State::Paused);
+    for (auto& f : inspections_) f(*graph_);
+    inspections_.clear();
+    wake_.wait(lock);
+  }
+  if (!quit_) setState(State::Running);
+}
+
+void RunController::safePoint() {
+  std::unique_lock lock(mutex_);
+  if (quit_) return;
+  for (auto& f : inspections_) f(*graph_);
+  inspections_.clear();
+  if (sampler_) sampler_(*graph_, *loop_, false);
+  if (mode_ == Mode::Action && loop_->actionsDone() > action_mark_) mode_ = Mode::Pause;
+  waitWhilePaused(lock);
+  const Speed sp = speed_.load();
+  if (sp != Speed::Fast && !quit_) {
+    // Real time: simulated time of this episode keeps pace with the wall clock.
+    const double scale = sp == Speed::RealTime ? 1.0 : 10.0;
+    const double due = episode_wall_start_ + scale * loop_->stepsDone() * loop_->dt();
+    lock.unlock();
+    const double wait = due - now();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait, 0.5)));
+    if (wait > 0.5) episode_wall_start_ = now() - scale * loop_->stepsDone() * loop_->dt();
+  }
+}
+
+void RunController::threadMain() {
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      waitWhilePaused(lock);
+      if (quit_) return;
+    }
+    if (done_.load() >= target_) {
+      setState(State::Finished);
+      std::unique_lock lock(mutex_);
+      mode_ = Mode::Pause;
+      while (!quit_) wake_.wait(lock);
+      return;
+    }
+    episode_wall_start_ = now();
+    EpisodeResult r;
+    try {
+      in_episode_ = true;
+      r = loop_->runEpisode(done_.load());
+      in_episode_ = false;
+    } catch (const RunFailure& f) {
+      in_episode_ = false;
+      const QString msg = QString("episode %1: module '%2': %3")
+                              .arg(done_.load())
+                              .arg(QString::fromStdString(f.moduleId()), f.what());
+      setState(State::Failed);
+      QMetaObject::invokeMethod(this, [this, msg] { Q_EMIT failed(msg); }, Qt::QueuedConnection);
+      std::unique_lock lock(mutex_);
+      while (!quit_) wake_.wait(lock);
+      return;
+    }
+    if (r.end_reason == "stopped") return;
+    const long ep = done_.fetch_add(1);
+    const double wall = now() - run_wall_start_;
+    QMetaObject::invokeMethod(
+        this,
+        [this, ep, r, wall] {
+          Q_EMIT episodeFinished(ep, r.total_return, r.steps, r.actions, r.sim_time, wall);
+        },
+        Qt::QueuedConnection);
+    std::lock_guard lock(mutex_);
+    if (mode_ == Mode::Episode || mode_ == Mode::Action) mode_ = Mode::Pause;
+    if (sampler_ && (mode_ == Mode::Pause || done_.load() >= target_)) sampler_(*graph_, *loop_, true);
+  }
+}
+
+}  // namespace skygraph::app

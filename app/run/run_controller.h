@@ -1,0 +1,92 @@
+// Runs a graph on its own thread for the app: run, pause, step one episode or one action,
+// stop, and the speed (flat out, real time, slow motion). The engine thread and the GUI meet
+// only here: commands go in through a mutex-guarded state, results come out as queued signals.
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "engine/core/graph.h"
+#include "engine/run/episode_loop.h"
+
+namespace skygraph::app {
+
+class RunController : public QObject {
+  Q_OBJECT
+
+ public:
+  enum class Speed { Fast, RealTime, Slow };  // slow motion: a tenth of real time
+  enum class State { Idle, Running, Paused, Finished, Failed };
+
+  explicit RunController(const NodeRegistry& registry, QObject* parent = nullptr);
+  ~RunController() override;
+
+  // Loads `graph` (the engine format) and prepares a run of up to `episodes` episodes, paused.
+  // Returns the loader's problems as text, empty on success.
+  QString load(const Json& graph, const QString& label, const QString& dir, std::uint64_t seed,
+               long episodes);
+  void run();
+  void pause();
+  void stepEpisode();
+  void stepAction();
+  void stop();
+  void setSpeed(Speed s) { speed_.store(s); }
+
+  State state() const { return state_.load(); }
+  long episodesDone() const { return done_.load(); }
+  bool loaded() const { return graph_ != nullptr; }
+
+  // Runs `f` on the engine thread at the next safe point (between control steps), or at once
+  // when no run is going on; how the app reads module state without racing the engine.
+  void inspect(std::function<void(Graph&)> f);
+  // A structure change from the canvas while the run goes on, applied at the next safe point.
+  void post(StructureChange change);
+
+  // Called on the engine thread at every safe point, and with `settled` true when a run stops
+  // between episodes (paused, stepped, finished): the app samples what it draws there.
+  using Sampler = std::function<void(Graph&, EpisodeLoop&, bool settled)>;
+  void setSampler(Sampler sampler) { sampler_ = std::move(sampler); }
+
+ signals:
+  void episodeFinished(long episode, double total_return, long steps, long actions,
+                       double sim_time, double wall_time);
+  void graphEvent(const QString& json);
+  void failed(const QString& message);
+  void stateChanged(skygraph::app::RunController::State state);
+
+ private:
+  enum class Mode { Pause, Run, Episode, Action };
+  void threadMain();
+  void safePoint();
+  void setState(State s);
+  void waitWhilePaused(std::unique_lock<std::mutex>& lock);
+
+  const NodeRegistry& registry_;
+  std::unique_ptr<Graph> graph_;
+  EpisodeLoop* loop_ = nullptr;
+  std::unique_ptr<GraphListener> listener_;
+  long target_ = 0;
+  std::atomic<long> done_{0};
+  std::atomic<State> state_{State::Idle};
+  std::atomic<Speed> speed_{Speed::Fast};
+  Sampler sampler_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  Mode mode_ = Mode::Pause;
+  bool quit_ = false;
+  long action_mark_ = 0;
+  bool in_episode_ = false;  // guarded by mutex_ where it matters: read while the engine waits
+  std::vector<std::function<void(Graph&)>> inspections_;
+  std::thread thread_;
+  double episode_wall_start_ = 0;
+  double run_wall_start_ = 0;
+};
+
+}  // namespace skygraph::app

@@ -1,0 +1,454 @@
+#include "app/window/main_window.h"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QListWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QStyleFactory>
+#include <QToolBar>
+#include <QUndoStack>
+
+#include "app/canvas/graph_scene.h"
+#include "app/canvas/graph_view.h"
+#include "app/canvas/node_item.h"
+#include "app/canvas/palette.h"
+#include "app/inspector/inspector.h"
+#include "app/maze/maze_view.h"
+#include "app/plots/learning_curve.h"
+#include "app/run/maze_sampler.h"
+#include "engine/run/atomic_file.h"
+
+namespace skygraph::app {
+
+MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* parent)
+    : QMainWindow(parent), registry_(registry), options_(options) {
+  setObjectName("SkyGraphMainWindow");
+  doc_ = new GraphDocument(registry_, this);
+  undo_ = new QUndoStack(this);
+  runner_ = new RunController(registry_, this);
+  scene_ = new GraphScene(doc_, undo_, this);
+  view_ = new GraphView(scene_, this);
+  setCentralWidget(view_);
+  buildDocks();
+  buildActions();
+  status_ = new QLabel(tr("Ready"));
+  statusBar()->addWidget(status_, 1);
+
+  connect(doc_, &GraphDocument::changed, this, [this] {
+    writeRecovery();
+    refreshProblems();
+  });
+  connect(doc_, &GraphDocument::reset, this, [this] {
+    refreshProblems();
+    view_->fitAll();
+  });
+  connect(doc_, &GraphDocument::dirtyChanged, this, [this] { updateTitle(); });
+  connect(undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
+    if (clean) doc_->setClean();
+  });
+  connect(scene_, &QGraphicsScene::selectionChanged, this, [this] {
+    const QStringList ids = scene_->selectedNodeIds();
+    inspector_->showNode(ids.size() == 1 ? ids.front() : QString());
+  });
+  connect(scene_, &GraphScene::linkRefused, this,
+          [this](const QString& why) { status_->setText(tr("Link refused: %1").arg(why)); });
+  connect(runner_, &RunController::episodeFinished, this, &MainWindow::onEpisode);
+  connect(runner_, &RunController::stateChanged, this, &MainWindow::onRunState);
+  connect(runner_, &RunController::failed, this, [this](const QString& msg) {
+    status_->setText(tr("Run failed: %1").arg(msg));
+    problems_->addItem(tr("run: %1").arg(msg));
+  });
+
+  QSettings s;
+  restoreGeometry(s.value("window/geometry").toByteArray());
+  restoreState(s.value("window/state").toByteArray());
+  setTheme(s.value("window/theme", "light").toString());
+  rebuildRecentMenu();
+  doc_->clear();
+  updateTitle();
+  if (options_.offer_recovery) offerRecovery();
+}
+
+MainWindow::~MainWindow() {
+  runner_->stop();
+  // Children go in the order they were made, the document before the undo stack, which still
+  // signals while it dies; nobody may hear it then.
+  undo_->disconnect();
+  doc_->disconnect();
+}
+
+QString MainWindow::recoveryPath() {
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+  QDir().mkpath(dir);
+  return dir + "/recovery.json";
+}
+
+void MainWindow::buildDocks() {
+  auto dock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea a) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    d->setWidget(w);
+    addDockWidget(a, d);
+    return d;
+  };
+  palette_ = new Palette(registry_, Palette::Mode::Docked, this);
+  dock(tr("Palette"), "palette", palette_, Qt::LeftDockWidgetArea);
+  connect(palette_, &Palette::addRequested, view_, &GraphView::addNodeAtCenter);
+  inspector_ = new Inspector(doc_, undo_, this);
+  dock(tr("Inspector"), "inspector", inspector_, Qt::RightDockWidgetArea);
+  problems_ = new QListWidget(this);
+  dock(tr("Problems"), "problems", problems_, Qt::BottomDockWidgetArea);
+  connect(problems_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
+    // Problems name their node as node 'id'; clicking one selects it on the canvas.
+    static const QRegularExpression re("node '([^']+)'");
+    const auto m = re.match(item->text());
+    if (!m.hasMatch()) return;
+    scene_->clearSelection();
+    if (QGraphicsItem* n = scene_->nodeItem(m.captured(1).section('/', 0, 0))) {
+      n->setSelected(true);
+      view_->centerOn(n);
+    }
+  });
+  plot_ = new LearningCurvePlot(this);
+  dock(tr("Learning curve"), "curve", plot_, Qt::BottomDockWidgetArea);
+  maze_ = new MazeView(this);
+  QDockWidget* maze_dock = dock(tr("Maze"), "maze", maze_, Qt::RightDockWidgetArea);
+  resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
+  resizeDocks({maze_dock}, {560}, Qt::Horizontal);
+  resizeDocks({findChild<QDockWidget*>("palette")}, {230}, Qt::Horizontal);
+  resizeDocks({findChild<QDockWidget*>("curve")}, {300}, Qt::Vertical);
+  resizeDocks({findChild<QDockWidget*>("problems"), findChild<QDockWidget*>("curve")}, {300, 900},
+              Qt::Horizontal);
+}
+
+void MainWindow::buildActions() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New"), QKeySequence::New, this, [this] {
+    if (!maybeSave()) return;
+    runner_->stop();
+    undo_->clear();
+    doc_->clear();
+  });
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, [this] {
+    if (!maybeSave()) return;
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open graph"), QString(),
+                                                   tr("SkyGraph graphs (*.json)"));
+    if (!p.isEmpty()) openFile(p);
+  });
+  recent_menu_ = file->addMenu(tr("Open &Recent"));
+  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
+    if (doc_->path().isEmpty()) {
+      const QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), "untitled.json",
+                                                     tr("SkyGraph graphs (*.json)"));
+      if (!p.isEmpty()) saveTo(p);
+    } else {
+      saveTo(doc_->path());
+    }
+  });
+  file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), doc_->path(),
+                                                   tr("SkyGraph graphs (*.json)"));
+    if (!p.isEmpty()) saveTo(p);
+  });
+  file->addSeparator();
+  file->addAction(tr("Export learning curve..."), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export learning curve"), "curve.png",
+                                                   tr("PNG (*.png);;SVG (*.svg);;CSV (*.csv)"));
+    if (p.endsWith(".svg")) plot_->exportSvg(p);
+    else if (p.endsWith(".csv")) plot_->exportCsv(p);
+    else if (!p.isEmpty()) plot_->exportPng(p, 1200, 700);
+  });
+  file->addAction(tr("Export maze view..."), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export maze"), "maze.png", tr("PNG (*.png)"));
+    if (!p.isEmpty()) maze_->exportPng(p, 900);
+  });
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction(tr("Cu&t"), QKeySequence::Cut, scene_, [this] {
+    scene_->copySelection();
+    scene_->deleteSelection();
+  });
+  edit->addAction(tr("&Copy"), QKeySequence::Copy, scene_, [this] { scene_->copySelection(); });
+  edit->addAction(tr("&Paste"), QKeySequence::Paste, scene_, [this] { scene_->paste(); });
+  edit->addAction(tr("&Duplicate"), QKeySequence(Qt::CTRL | Qt::Key_D), scene_,
+                  [this] { scene_->duplicateSelection(); });
+  edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
+  edit->addAction(tr("Select &All"), QKeySequence::SelectAll, scene_, [this] { scene_->selectAll(); });
+  edit->addSeparator();
+  edit->addAction(tr("Add node..."), this, [this] {
+    const QPoint c = view_->viewport()->rect().center();
+    view_->openQuickAdd(view_->mapToScene(c), view_->viewport()->mapToGlobal(c));
+  });
+
+  QMenu* viewm = menuBar()->addMenu(tr("&View"));
+  viewm->addAction(tr("&Fit graph"), QKeySequence(Qt::Key_F), view_, [this] { view_->fitAll(); });
+  viewm->addAction(tr("Zoom &in"), QKeySequence::ZoomIn, view_, [this] { view_->zoomIn(); });
+  viewm->addAction(tr("Zoom &out"), QKeySequence::ZoomOut, view_, [this] { view_->zoomOut(); });
+  viewm->addSeparator();
+  viewm->addAction(tr("&Light theme"), this, [this] { setTheme("light"); });
+  viewm->addAction(tr("&Dark theme"), this, [this] { setTheme("dark"); });
+
+  QMenu* runm = menuBar()->addMenu(tr("&Run"));
+  QToolBar* bar = addToolBar(tr("Run"));
+  bar->setObjectName("runbar");
+  run_ = runm->addAction(tr("&Run"), QKeySequence(Qt::Key_F5), this, [this] {
+    if (!runner_->loaded() || runner_->state() == RunController::State::Finished ||
+        runner_->state() == RunController::State::Failed) {
+      if (!startRun(episodes_->value())) return;
+    }
+    runner_->run();
+  });
+  pause_ = runm->addAction(tr("&Pause"), QKeySequence(Qt::Key_F6), this, [this] { runner_->pause(); });
+  step_episode_ = runm->addAction(tr("Step &episode"), QKeySequence(Qt::Key_F7), this, [this] {
+    if (!runner_->loaded() && !startRun(episodes_->value(), true)) return;
+    runner_->stepEpisode();
+  });
+  step_action_ = runm->addAction(tr("Step &action"), QKeySequence(Qt::Key_F8), this, [this] {
+    if (!runner_->loaded() && !startRun(episodes_->value(), true)) return;
+    runner_->stepAction();
+  });
+  stop_ = runm->addAction(tr("&Stop"), QKeySequence(Qt::SHIFT | Qt::Key_F5), this, [this] { runner_->stop(); });
+  reset_ = runm->addAction(tr("Rese&t"), QKeySequence(Qt::CTRL | Qt::Key_R), this,
+                           [this] { startRun(episodes_->value(), true); });
+  for (QAction* a : {run_, pause_, step_episode_, step_action_, stop_, reset_}) bar->addAction(a);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(tr(" Episodes ")));
+  episodes_ = new QSpinBox;
+  episodes_->setRange(1, 100000000);
+  episodes_->setValue(1000);
+  bar->addWidget(episodes_);
+  bar->addWidget(new QLabel(tr(" Seed ")));
+  seed_ = new QSpinBox;
+  seed_->setRange(0, 2147483647);
+  seed_->setValue(1);
+  bar->addWidget(seed_);
+  bar->addWidget(new QLabel(tr(" Speed ")));
+  speed_ = new QComboBox;
+  speed_->addItems({tr("As fast as possible"), tr("Real time"), tr("Slow motion")});
+  bar->addWidget(speed_);
+  connect(speed_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    runner_->setSpeed(i == 0 ? RunController::Speed::Fast
+                             : i == 1 ? RunController::Speed::RealTime : RunController::Speed::Slow);
+  });
+  onRunState(RunController::State::Idle);
+}
+
+void MainWindow::setTheme(const QString& name) {
+  theme_ = name == "dark" ? "dark" : "light";
+  QApplication::setStyle(QStyleFactory::create("Fusion"));
+  QPalette p;
+  if (theme_ == "dark") {
+    p.setColor(QPalette::Window, QColor(45, 45, 48));
+    p.setColor(QPalette::WindowText, QColor(230, 230, 230));
+    p.setColor(QPalette::Base, QColor(30, 30, 32));
+    p.setColor(QPalette::AlternateBase, QColor(45, 45, 48));
+    p.setColor(QPalette::Text, QColor(230, 230, 230));
+    p.setColor(QPalette::Button, QColor(55, 55, 58));
+    p.setColor(QPalette::ButtonText, QColor(230, 230, 230));
+    p.setColor(QPalette::Highlight, QColor(42, 130, 218));
+    p.setColor(QPalette::HighlightedText, Qt::white);
+    p.setColor(QPalette::ToolTipBase, QColor(60, 60, 64));
+    p.setColor(QPalette::ToolTipText, QColor(230, 230, 230));
+  } else {
+    p = QApplication::style()->standardPalette();
+  }
+  QApplication::setPalette(p);
+  QSettings().setValue("window/theme", theme_);
+}
+
+void MainWindow::setSeed(int seed) { seed_->setValue(seed); }
+
+void MainWindow::updateTitle() {
+  const QString name = doc_->path().isEmpty() ? tr("untitled") : QFileInfo(doc_->path()).fileName();
+  setWindowTitle(QString("%1[*] - SkyGraph").arg(name));
+  setWindowModified(doc_->isDirty());
+}
+
+void MainWindow::refreshProblems() {
+  problems_->clear();
+  QHash<QString, QStringList> by_node;
+  static const QRegularExpression re("node '([^'/]+)");
+  for (const Problem& p : doc_->validate()) {
+    const QString text = QString::fromStdString(p.format());
+    problems_->addItem(text);
+    const auto m = re.match(QString::fromStdString(p.message));
+    if (m.hasMatch()) by_node[m.captured(1)] << QString::fromStdString(p.message);
+  }
+  scene_->setProblems(by_node);
+  if (problems_->count() == 0) problems_->addItem(tr("No problems: the graph is ready to run."));
+}
+
+void MainWindow::writeRecovery() {
+  Json j = {{"path", doc_->path().toStdString()}, {"graph", doc_->toJson()}};
+  writeFileAtomically(recoveryPath().toStdString(), j.dump());
+}
+
+void MainWindow::offerRecovery() {
+  if (!QFile::exists(recoveryPath())) return;
+  const auto answer = QMessageBox::question(
+      this, tr("Recover unsaved work?"),
+      tr("SkyGraph did not close normally last time. Restore the graph you were editing?"));
+  if (answer == QMessageBox::Yes)
+    restoreRecovery();
+  else
+    QFile::remove(recoveryPath());
+}
+
+bool MainWindow::restoreRecovery() {
+  std::string text;
+  if (!readWholeFile(recoveryPath().toStdString(), text)) return false;
+  const Json j = Json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.contains("graph")) return false;
+  undo_->clear();
+  doc_->fromJson(j["graph"]);
+  doc_->markDirty();  // restored, but not saved anywhere yet
+  updateTitle();
+  status_->setText(tr("Restored the graph of the last session."));
+  return true;
+}
+
+bool MainWindow::openFile(const QString& path) {
+  runner_->stop();
+  undo_->clear();
+  const QString err = doc_->load(path);
+  if (!err.isEmpty()) {
+    problems_->clear();
+    problems_->addItem(err);
+    status_->setText(tr("Could not open %1").arg(path));
+    return false;
+  }
+  addRecent(path);
+  updateTitle();
+  plot_->clear();
+  plot_run_ = -1;
+  status_->setText(tr("Opened %1").arg(path));
+  return true;
+}
+
+bool MainWindow::saveTo(const QString& path) {
+  const QString err = doc_->save(path);
+  if (!err.isEmpty()) {
+    QMessageBox::warning(this, tr("Save failed"), err);
+    return false;
+  }
+  undo_->setClean();
+  addRecent(path);
+  updateTitle();
+  status_->setText(tr("Saved %1").arg(path));
+  return true;
+}
+
+bool MainWindow::maybeSave() {
+  if (!doc_->isDirty() || !options_.offer_recovery) return true;
+  const auto r = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the changes first?"),
+                                       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (r == QMessageBox::Cancel) return false;
+  if (r == QMessageBox::Save) {
+    if (doc_->path().isEmpty()) return false;
+    return saveTo(doc_->path());
+  }
+  return true;
+}
+
+void MainWindow::addRecent(const QString& path) {
+  QSettings s;
+  QStringList files = s.value("recent").toStringList();
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  files.removeAll(abs);
+  files.prepend(abs);
+  while (files.size() > 10) files.removeLast();
+  s.setValue("recent", files);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (!recent_menu_) return;
+  recent_menu_->clear();
+  for (const QString& f : QSettings().value("recent").toStringList())
+    recent_menu_->addAction(f, this, [this, f] {
+      if (maybeSave()) openFile(f);
+    });
+  recent_menu_->setEnabled(!recent_menu_->isEmpty());
+}
+
+bool MainWindow::startRun(long episodes, bool paused) {
+  const QString dir = doc_->path().isEmpty() ? QDir::currentPath() : QFileInfo(doc_->path()).absolutePath();
+  const QString err = runner_->load(doc_->toJson(), doc_->path().isEmpty() ? "untitled" : doc_->path(),
+                                    dir, static_cast<std::uint64_t>(seed_->value()), episodes);
+  if (!err.isEmpty()) {
+    refreshProblems();
+    status_->setText(tr("The graph cannot run yet: see Problems."));
+    return false;
+  }
+  plot_run_ = plot_->addRun(tr("seed %1").arg(seed_->value()));
+  installSampler();
+  if (!paused) runner_->run();
+  return true;
+}
+
+void MainWindow::installSampler() {
+  auto sampler = std::make_shared<MazeSampler>();
+  runner_->setSampler([this, sampler](Graph& g, EpisodeLoop& loop, bool settled) {
+    if (auto snap = sampler->sample(g, loop, settled))
+      QMetaObject::invokeMethod(maze_, [m = maze_, s = *snap] { m->setSnapshot(s); },
+                                Qt::QueuedConnection);
+  });
+}
+
+void MainWindow::onEpisode(long episode, double ret, long steps, long actions, double, double wall) {
+  if (plot_run_ < 0) plot_run_ = plot_->addRun(tr("run"));
+  plot_->appendEpisode(plot_run_, static_cast<double>(episode), static_cast<double>(steps),
+                       wall, ret);
+  status_->setText(tr("Episode %1: return %2, %3 steps, %4 actions")
+                       .arg(episode)
+                       .arg(ret, 0, 'f', 3)
+                       .arg(steps)
+                       .arg(actions));
+}
+
+void MainWindow::onRunState(RunController::State s) {
+  const bool loaded = s != RunController::State::Idle;
+  run_->setEnabled(s != RunController::State::Running);
+  pause_->setEnabled(s == RunController::State::Running);
+  stop_->setEnabled(loaded);
+  step_episode_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
+  step_action_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
+  if (s == RunController::State::Finished) status_->setText(tr("Run finished."));
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSave()) {
+    e->ignore();
+    return;
+  }
+  runner_->stop();
+  QSettings s;
+  s.setValue("window/geometry", saveGeometry());
+  s.setValue("window/state", saveState());
+  QFile::remove(recoveryPath());
+  e->accept();
+}
+
+}  // namespace skygraph::app

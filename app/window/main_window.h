@@ -1,0 +1,102 @@
+// The workbench window: the canvas in the middle; palette, inspector, problems, learning curve
+// and maze view in docks; run controls in a toolbar; files, recent files, recovery and themes.
+#pragma once
+
+#include <QMainWindow>
+#include <QPointer>
+#include <memory>
+
+#include "app/document/graph_document.h"
+#include "app/run/run_controller.h"
+
+class QUndoStack;
+class QListWidget;
+class QLabel;
+class QSpinBox;
+class QComboBox;
+class QAction;
+class QMenu;
+
+namespace skygraph::app {
+
+class GraphScene;
+class GraphView;
+class Palette;
+class Inspector;
+class LearningCurvePlot;
+class MazeView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  struct Options {
+    bool offer_recovery = true;  // off in scripted runs and tests
+  };
+  MainWindow(const NodeRegistry& registry, Options options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  GraphDocument* document() const { return doc_; }
+  QUndoStack* undoStack() const { return undo_; }
+  GraphScene* scene() const { return scene_; }
+  GraphView* view() const { return view_; }
+  LearningCurvePlot* plot() const { return plot_; }
+  MazeView* mazeView() const { return maze_; }
+  RunController* runner() const { return runner_; }
+  Inspector* inspector() const { return inspector_; }
+  QListWidget* problemsList() const { return problems_; }
+
+  bool openFile(const QString& path);  // problems are listed, never fatal
+  bool saveTo(const QString& path);
+  // Starts (or restarts) a run of the document as it is now; false, with problems shown, when
+  // the engine refuses it.
+  bool startRun(long episodes, bool paused = false);
+  void setTheme(const QString& name);  // "light" or "dark"
+  void setSeed(int seed);
+
+  // Where the crash-recovery copy lives; written on every edit, removed on a clean exit.
+  static QString recoveryPath();
+  // Loads the recovery copy left by a session that did not close normally; false if none.
+  bool restoreRecovery();
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void buildActions();
+  void buildDocks();
+  void updateTitle();
+  void refreshProblems();
+  void writeRecovery();
+  void offerRecovery();
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  bool maybeSave();
+  void onEpisode(long episode, double ret, long steps, long actions, double sim, double wall);
+  void onRunState(RunController::State s);
+  void installSampler();
+
+  const NodeRegistry& registry_;
+  Options options_;
+  GraphDocument* doc_;
+  QUndoStack* undo_;
+  GraphScene* scene_ = nullptr;
+  GraphView* view_ = nullptr;
+  Palette* palette_ = nullptr;
+  Inspector* inspector_ = nullptr;
+  QListWidget* problems_ = nullptr;
+  LearningCurvePlot* plot_ = nullptr;
+  MazeView* maze_ = nullptr;
+  RunController* runner_ = nullptr;
+  QLabel* status_ = nullptr;
+  QSpinBox* seed_ = nullptr;
+  QSpinBox* episodes_ = nullptr;
+  QComboBox* speed_ = nullptr;
+  QMenu* recent_menu_ = nullptr;
+  QAction *run_ = nullptr, *pause_ = nullptr, *step_episode_ = nullptr, *step_action_ = nullptr,
+          *stop_ = nullptr, *reset_ = nullptr;
+  int plot_run_ = -1;
+  QString theme_ = "light";
+};
+
+}  // namespace skygraph::app

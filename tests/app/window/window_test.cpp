@@ -1,0 +1,120 @@
+// The whole window, as a user drives it: open, run, watch, recover, take screenshots.
+#include <QFile>
+#include <QImage>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <qcustomplot.h>
+
+#include "app/document/commands.h"
+#include "app/plots/learning_curve.h"
+#include "app/window/main_window.h"
+#include "nodes/register_all.h"
+
+using namespace skygraph;
+using namespace skygraph::app;
+
+namespace {
+
+// Not blank: several distinct colors over the picture.
+int distinctColors(const QImage& img) {
+  QSet<QRgb> colors;
+  for (int y = 0; y < img.height(); y += 4)
+    for (int x = 0; x < img.width(); x += 4) colors.insert(img.pixel(x, y));
+  return colors.size();
+}
+
+}  // namespace
+
+class WindowTest : public QObject {
+  Q_OBJECT
+
+  NodeRegistry registry_;
+  QString source(const char* rel) { return QString(SKYGRAPH_SOURCE_DIR) + "/" + rel; }
+
+ private slots:
+  void initTestCase() {
+    registerAllNodes(registry_);
+    QFile::remove(MainWindow::recoveryPath());
+  }
+
+  void aShortRunFillsTheLearningCurve() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    w.show();
+    QVERIFY(w.openFile(source("graphs/maze2d/dcob.json")));
+    QSignalSpy finished(w.runner(), &RunController::episodeFinished);
+    QVERIFY(w.startRun(20));
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 20, 20000);
+    QTRY_COMPARE(w.runner()->state(), RunController::State::Finished);
+    QCOMPARE(w.plot()->rawGraph(0)->dataCount(), 20);
+  }
+
+  void aRunCanBePausedAndSteppedByEpisode() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
+    QSignalSpy finished(w.runner(), &RunController::episodeFinished);
+    QVERIFY(w.startRun(100, /*paused=*/true));
+    QTest::qWait(100);
+    QCOMPARE(finished.count(), 0);
+    w.runner()->stepEpisode();
+    QTRY_COMPARE(finished.count(), 1);
+    QTest::qWait(100);
+    QCOMPARE(finished.count(), 1);
+    w.runner()->stepAction();
+    QTest::qWait(100);
+    QCOMPARE(finished.count(), 1);  // one action does not finish an episode of this walk
+    w.runner()->run();
+    // The state is read at once, the episodes arrive as queued signals: wait for those.
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 100, 20000);
+    QCOMPARE(w.runner()->state(), RunController::State::Finished);
+  }
+
+  void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    QVERIFY(w.openFile(source("tests/engine/bad_graphs/several_problems.json")));
+    QCOMPARE(w.problemsList()->count(), 7);
+    QVERIFY(!w.startRun(5));
+  }
+
+  void crashRecoveryRestoresTheLastEdit() {
+    Json edited;
+    {
+      MainWindow w(registry_, {.offer_recovery = false});
+      QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
+      w.undoStack()->push(new SetParamCommand(w.document(), "learner", "alpha", Json(0.7)));
+      edited = w.document()->toJson();
+      // Destroyed without close(): as if the app had crashed, so the recovery copy stays.
+    }
+    QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+    MainWindow again(registry_, {.offer_recovery = false});
+    QVERIFY(again.restoreRecovery());
+    QVERIFY(again.document()->node("learner")->params["alpha"] == Json(0.7));
+    QCOMPARE(QString::fromStdString(again.document()->toJson().dump()),
+             QString::fromStdString(edited.dump()));
+    QVERIFY(again.document()->isDirty());
+    again.close();
+    QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+  }
+
+  void scriptedModeSavesScreenshotsThatShowSomething() {
+    QTemporaryDir dir;
+    const QString win = dir.filePath("window.png"), plot = dir.filePath("plot.png"),
+                  maze = dir.filePath("maze.png");
+    QProcess p;
+    p.start(SKYGRAPH_APP_BINARY, {source("graphs/maze2d/dcob.json"), "--run-episodes", "60",
+                                  "--screenshot", win, "--screenshot-plot", plot,
+                                  "--screenshot-maze", maze});
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 0);
+    for (const QString& f : {win, plot, maze}) {
+      QImage img(f);
+      QVERIFY2(!img.isNull(), qPrintable(f));
+      QVERIFY2(distinctColors(img) > 20, qPrintable(f));
+    }
+  }
+};
+
+QTEST_MAIN(WindowTest)
+#include "window_test.moc"
