@@ -145,13 +145,15 @@ bool GraphView::event(QEvent* event) {
 }
 
 void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
-  painter->fillRect(rect, QColor(245, 246, 248));
+  // Follows the application's theme; the nodes stay light cards on either.
+  const bool dark = palette().color(QPalette::Window).lightness() < 128;
+  painter->fillRect(rect, dark ? QColor(38, 40, 44) : QColor(245, 246, 248));
   const qreal z = zoom();
   // Fine lines only where they are far enough apart to read as a grid, not a grey wash.
   const bool minor = kGrid * z >= 8;
   const qreal step = kGrid * kGridMajorEvery;
-  QPen minor_pen(QColor(232, 234, 238), 0);
-  QPen major_pen(QColor(218, 221, 227), 0);
+  QPen minor_pen(dark ? QColor(48, 50, 55) : QColor(232, 234, 238), 0);
+  QPen major_pen(dark ? QColor(60, 63, 69) : QColor(218, 221, 227), 0);
   const qreal first_x = std::floor(rect.left() / kGrid) * kGrid;
   const qreal first_y = std::floor(rect.top() / kGrid) * kGrid;
   for (qreal x = first_x; x <= rect.right(); x += kGrid) {

@@ -67,6 +67,8 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
           [this](const QString& why) { status_->setText(tr("Link refused: %1").arg(why)); });
   connect(runner_, &RunController::episodeFinished, this, &MainWindow::onEpisode);
   connect(runner_, &RunController::stateChanged, this, &MainWindow::onRunState);
+  connect(runner_, &RunController::graphEvent, this, &MainWindow::onEngineEvent);
+  forwardEdits();
   connect(runner_, &RunController::failed, this, [this](const QString& msg) {
     status_->setText(tr("Run failed: %1").arg(msg));
     problems_->addItem(tr("run: %1").arg(msg));
@@ -271,6 +273,8 @@ void MainWindow::setTheme(const QString& name) {
     p.setColor(QPalette::HighlightedText, Qt::white);
     p.setColor(QPalette::ToolTipBase, QColor(60, 60, 64));
     p.setColor(QPalette::ToolTipText, QColor(230, 230, 230));
+    for (auto role : {QPalette::WindowText, QPalette::Text, QPalette::ButtonText})
+      p.setColor(QPalette::Disabled, role, QColor(120, 120, 125));
   } else {
     p = QApplication::style()->standardPalette();
   }
@@ -415,6 +419,83 @@ void MainWindow::installSampler() {
       QMetaObject::invokeMethod(maze_, [m = maze_, s = *snap] { m->setSnapshot(s); },
                                 Qt::QueuedConnection);
   });
+}
+
+bool MainWindow::runGoing() const {
+  const auto s = runner_->state();
+  return s == RunController::State::Running || s == RunController::State::Paused;
+}
+
+void MainWindow::forwardEdits() {
+  // Canvas edits made while a run goes on reach the engine at its next safe point; the engine
+  // checks each like a graph file and refuses, with a reason, what it cannot take.
+  connect(doc_, &GraphDocument::nodeAdded, this, [this](const QString& id) {
+    if (from_engine_ || !runGoing()) return;
+    const DocNode* n = doc_->node(id);
+    runner_->post(AddModule{id.toStdString(), n->type.toStdString(), n->params});
+  });
+  connect(doc_, &GraphDocument::nodeRemoved, this, [this](const QString& id) {
+    if (!from_engine_ && runGoing()) runner_->post(RemoveModule{id.toStdString()});
+  });
+  connect(doc_, &GraphDocument::linkAdded, this, [this](const DocLink& l) {
+    if (!from_engine_ && runGoing()) runner_->post(Connect{l.from.toStdString(), l.to.toStdString()});
+  });
+  connect(doc_, &GraphDocument::linkRemoved, this, [this](const DocLink& l) {
+    if (!from_engine_ && runGoing())
+      runner_->post(Disconnect{l.from.toStdString(), l.to.toStdString()});
+  });
+  connect(doc_, &GraphDocument::paramChanged, this, [this](const QString& id, const QString& name) {
+    if (!from_engine_ && runGoing())
+      status_->setText(tr("%1.%2 changed: it takes effect when the run is reset.").arg(id, name));
+  });
+}
+
+void MainWindow::onEngineEvent(const QString& text) {
+  const Json e = Json::parse(text.toStdString(), nullptr, false);
+  if (e.is_discarded() || !e.contains("type")) return;
+  const std::string type = e["type"];
+  if (e.contains("refused")) {
+    const QString why = QString::fromStdString(e["refused"].get<std::string>());
+    problems_->addItem(tr("run: %1 refused: %2").arg(QString::fromStdString(type), why));
+    status_->setText(tr("The engine refused a change: %1").arg(why));
+    return;
+  }
+  if (type == "warning") {
+    problems_->addItem(tr("run warning: module '%1': %2")
+                           .arg(QString::fromStdString(e.value("module", "")),
+                                QString::fromStdString(e.value("message", ""))));
+    return;
+  }
+  // Structure the engine changed itself (a learning strategy growing the graph) appears on the
+  // canvas; changes that came from the canvas are there already.
+  from_engine_ = true;
+  if (type == "add_module") {
+    const QString id = QString::fromStdString(e.value("id", ""));
+    if (!doc_->node(id)) {
+      DocNode n{id, QString::fromStdString(e.value("node_type", "")),
+                e.contains("params") ? e["params"] : Json::object(), {}};
+      QPointF far(0, 0);
+      for (const DocNode& o : doc_->nodes()) far.setY(std::max(far.y(), o.pos.y() + 200));
+      n.pos = far;
+      doc_->insertNode(n);
+      status_->setText(tr("The run added module %1.").arg(id));
+    }
+  } else if (type == "remove_module") {
+    const QString id = QString::fromStdString(e.value("id", ""));
+    if (doc_->node(id)) {
+      std::vector<DocLink> gone;
+      for (const DocLink& l : doc_->links())
+        if (l.from.startsWith(id + ".") || l.to.startsWith(id + ".")) gone.push_back(l);
+      for (const DocLink& l : gone) doc_->removeLink(l);
+      doc_->removeNode(id);
+    }
+  } else if (type == "connect" || type == "disconnect") {
+    const DocLink l{QString::fromStdString(e.value("from", "")), QString::fromStdString(e.value("to", ""))};
+    const bool have = std::find(doc_->links().begin(), doc_->links().end(), l) != doc_->links().end();
+    if (type == "connect" && !have) doc_->insertLink(l);
+    if (type == "disconnect" && have) doc_->removeLink(l);
+  }
+  from_engine_ = false;
 }
 
 void MainWindow::onEpisode(long episode, double ret, long steps, long actions, double, double wall) {

@@ -75,6 +75,9 @@ class MainWindow : public QMainWindow {
   void onEpisode(long episode, double ret, long steps, long actions, double sim, double wall);
   void onRunState(RunController::State s);
   void installSampler();
+  void onEngineEvent(const QString& json);
+  void forwardEdits();
+  bool runGoing() const;
 
   const NodeRegistry& registry_;
   Options options_;
@@ -97,6 +100,7 @@ class MainWindow : public QMainWindow {
           *stop_ = nullptr, *reset_ = nullptr;
   int plot_run_ = -1;
   QString theme_ = "light";
+  bool from_engine_ = false;  // while the document takes in a change the engine made
 };
 
 }  // namespace skygraph::app

@@ -9,6 +9,7 @@
 #include <qcustomplot.h>
 
 #include "app/document/commands.h"
+#include "engine/core/graph.h"
 #include "app/plots/learning_curve.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
@@ -69,6 +70,36 @@ class WindowTest : public QObject {
     // The state is read at once, the episodes arrive as queued signals: wait for those.
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 100, 20000);
     QCOMPARE(w.runner()->state(), RunController::State::Finished);
+  }
+
+  void canvasEditsDuringARunReachTheEngineAtASafePoint() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
+    QSignalSpy finished(w.runner(), &RunController::episodeFinished);
+    QVERIFY(w.startRun(50, /*paused=*/true));
+    w.undoStack()->push(new AddItemsCommand(w.document(), {{"ticks", "Counter", Json::object(), {}}},
+                                            {{"loop.control_step", "ticks.tick"}}, "add"));
+    w.runner()->stepEpisode();
+    QTRY_COMPARE(finished.count(), 1);
+    int ticks = -1;
+    w.runner()->inspect([&](Graph& g) {
+      if (Module* m = g.find("ticks")) ticks = static_cast<OutPort<int>*>(m->port("count"))->get();
+    });
+    QVERIFY2(ticks > 0, "the counter added on the canvas counted the episode's steps");
+  }
+
+  void modulesTheEngineAddsAppearOnTheCanvas() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
+    QSignalSpy finished(w.runner(), &RunController::episodeFinished);
+    QVERIFY(w.startRun(50, /*paused=*/true));
+    // As a learning strategy would: the engine itself grows the graph.
+    w.runner()->post(AddModule{"generated", "Counter", Json::object()});
+    w.runner()->post(Connect{"loop.episode_end", "generated.tick"});
+    w.runner()->stepEpisode();
+    QTRY_VERIFY(w.document()->node("generated") != nullptr);
+    QTRY_VERIFY(std::find(w.document()->links().begin(), w.document()->links().end(),
+                          DocLink{"loop.episode_end", "generated.tick"}) != w.document()->links().end());
   }
 
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
