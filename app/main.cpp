@@ -10,11 +10,13 @@
 
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
+#include "app/run/vector_state.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
+  skygraph::app::clearUpperVectorState();
   QApplication::setApplicationName("SkyGraph");
   QApplication::setOrganizationName("SkyGraph");
   QApplication::setApplicationVersion("0.1.0");

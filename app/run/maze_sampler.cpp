@@ -118,14 +118,24 @@ std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, boo
   const Eigen::VectorXd& x = *x_;
   if (!settled) trajectory_.push_back({x[0], x[1]});
   const double now = wallClock();
-  if (!settled && !new_episode && now - last_emit_ < period_s) return std::nullopt;
+  // At most one snapshot per period, however fast episodes go: each costs a V(x) grid.
+  if (!settled && now - last_emit_ < period_s) return std::nullopt;
   last_emit_ = now;
   MazeSnapshot s = base_;
   s.trajectory = trajectory_;
   s.robot = std::array<double, 2>{x[0], x[1]};
   s.episode = static_cast<int>(ep);
   s.episode_return = *return_now_;
-  fillValues(s);
+  if (settled || now - last_values_ > 5 * period_s) {
+    last_values_ = now;
+    values_ = MazeSnapshot{};
+    values_.half_size = s.half_size;
+    fillValues(values_);
+  }
+  s.value_nx = values_.value_nx;
+  s.value_ny = values_.value_ny;
+  s.values = values_.values;
+  s.arrows = values_.arrows;
   return s;
 }
 

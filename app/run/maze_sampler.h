@@ -22,8 +22,8 @@ namespace skygraph::app {
 
 class MazeSampler {
  public:
-  // Records the robot; every `period_s` of wall time (and when an episode starts) also returns
-  // a whole snapshot. Nothing when the graph has no Maze2D.
+  // Records the robot; every `period_s` of wall time also returns a whole snapshot. Nothing when
+  // the graph has no Maze2D.
   // With `settled`, the episode is over: the whole snapshot of its end, now.
   std::optional<MazeSnapshot> sample(Graph& g, EpisodeLoop& loop, bool settled = false,
                                      double period_s = 0.05);
@@ -44,6 +44,9 @@ class MazeSampler {
   long episode_ = -1;
   std::vector<std::array<double, 2>> trajectory_;
   double last_emit_ = 0;
+  // V(x) and the arrows change slowly and cost a grid of evaluations: refreshed less often.
+  double last_values_ = 0;
+  MazeSnapshot values_;
 };
 
 }  // namespace skygraph::app

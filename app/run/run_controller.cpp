@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "app/run/vector_state.h"
 #include "engine/core/run_failure.h"
 #include "engine/file/graph_file.h"
 
@@ -59,6 +60,7 @@ QString RunController::load(const Json& graph, const QString& label, const QStri
   done_ = 0;
   mode_ = Mode::Pause;
   quit_ = false;
+  updateAttention();
   run_wall_start_ = now();
   setState(State::Paused);
   thread_ = std::thread([this] { threadMain(); });
@@ -73,17 +75,20 @@ void RunController::setState(State s) {
 void RunController::run() {
   std::lock_guard lock(mutex_);
   mode_ = Mode::Run;
+  updateAttention();
   wake_.notify_all();
 }
 
 void RunController::pause() {
   std::lock_guard lock(mutex_);
   mode_ = Mode::Pause;
+  updateAttention();
 }
 
 void RunController::stepEpisode() {
   std::lock_guard lock(mutex_);
   mode_ = Mode::Episode;
+  updateAttention();
   wake_.notify_all();
 }
 
@@ -92,6 +97,7 @@ void RunController::stepAction() {
   mode_ = Mode::Action;
   // Between episodes the next one starts counting from 0.
   action_mark_ = loop_ && in_episode_ ? loop_->actionsDone() : 0;
+  updateAttention();
   wake_.notify_all();
 }
 
@@ -99,6 +105,7 @@ void RunController::stop() {
   {
     std::lock_guard lock(mutex_);
     quit_ = true;
+    updateAttention();
     if (loop_) loop_->requestStop();
     wake_.notify_all();
   }
@@ -119,6 +126,7 @@ void RunController::inspect(std::function<void(Graph&)> f) {
     return;
   }
   inspections_.push_back(std::move(f));
+  updateAttention();
 }
 
 void RunController::post(StructureChange change) {
@@ -135,11 +143,22 @@ void RunController::waitWhilePaused(std::unique_lock<std::mutex>& lock) {
   if (!quit_) setState(State::Running);
 }
 
+void RunController::updateAttention() {
+  attention_.store(quit_ || mode_ != Mode::Run || !inspections_.empty() ||
+                   speed_.load() != Speed::Fast);
+}
+
 void RunController::safePoint() {
+  // Flat out with nothing asked of it, the engine thread passes a safe point without the lock.
+  if (!attention_.load(std::memory_order_relaxed)) {
+    if (sampler_) sampler_(*graph_, *loop_, false);
+    return;
+  }
   std::unique_lock lock(mutex_);
   if (quit_) return;
   for (auto& f : inspections_) f(*graph_);
   inspections_.clear();
+  updateAttention();
   if (sampler_) sampler_(*graph_, *loop_, false);
   if (mode_ == Mode::Action && loop_->actionsDone() > action_mark_) mode_ = Mode::Pause;
   waitWhilePaused(lock);
@@ -156,6 +175,7 @@ void RunController::safePoint() {
 }
 
 void RunController::threadMain() {
+  clearUpperVectorState();
   for (;;) {
     {
       std::unique_lock lock(mutex_);
@@ -197,6 +217,7 @@ void RunController::threadMain() {
         Qt::QueuedConnection);
     std::lock_guard lock(mutex_);
     if (mode_ == Mode::Episode || mode_ == Mode::Action) mode_ = Mode::Pause;
+    updateAttention();
     if (sampler_ && (mode_ == Mode::Pause || done_.load() >= target_)) sampler_(*graph_, *loop_, true);
   }
 }

@@ -36,7 +36,11 @@ class RunController : public QObject {
   void stepEpisode();
   void stepAction();
   void stop();
-  void setSpeed(Speed s) { speed_.store(s); }
+  void setSpeed(Speed s) {
+    speed_.store(s);
+    std::lock_guard lock(mutex_);
+    updateAttention();
+  }
 
   State state() const { return state_.load(); }
   long episodesDone() const { return done_.load(); }
@@ -66,6 +70,7 @@ class RunController : public QObject {
   void safePoint();
   void setState(State s);
   void waitWhilePaused(std::unique_lock<std::mutex>& lock);
+  void updateAttention();  // with mutex_ held
 
   const NodeRegistry& registry_;
   std::unique_ptr<Graph> graph_;
@@ -75,6 +80,7 @@ class RunController : public QObject {
   std::atomic<long> done_{0};
   std::atomic<State> state_{State::Idle};
   std::atomic<Speed> speed_{Speed::Fast};
+  std::atomic<bool> attention_{true};  // whether a safe point must take the lock
   Sampler sampler_;
 
   std::mutex mutex_;

@@ -1,0 +1,116 @@
+// The app's speed: loading a graph of 500 nodes and 1000 links into the document and canvas,
+// repainting the canvas at 1920x1080, and a run's episodes per second with the app attached
+// (engine thread, learning curve, maze view) against the same run with no app.
+//   QT_QPA_PLATFORM=offscreen bench_canvas [--json FILE]
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QPainter>
+#include <QSignalSpy>
+#include <QUndoStack>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "app/canvas/graph_scene.h"
+#include "app/canvas/graph_view.h"
+#include "app/document/graph_document.h"
+#include "app/run/vector_state.h"
+#include "app/window/main_window.h"
+#include "engine/file/graph_file.h"
+#include "nodes/register_all.h"
+
+using namespace skygraph;
+
+namespace {
+
+Json bigGraph(int nodes, int links) {
+  Json doc = {{"skygraph", 1}, {"name", "big"}, {"nodes", Json::array()}, {"links", Json::array()}};
+  doc["nodes"].push_back({{"id", "loop"}, {"type", "EpisodeLoop"}});
+  for (int i = 1; i < nodes; ++i)
+    doc["nodes"].push_back({{"id", "r" + std::to_string(i)}, {"type", "Repeater"}});
+  // Each Repeater's `step` feeds two later ones: any signal may reach a trigger slot.
+  for (int k = 0; k < links; ++k) {
+    const int a = 1 + k % (nodes - 2);
+    const int b = 1 + (a + 1 + k / (nodes - 2) * 7) % (nodes - 1);
+    if (a == b) continue;
+    doc["links"].push_back({{"from", "r" + std::to_string(a) + ".step"},
+                            {"to", "r" + std::to_string(b) + ".run"}});
+  }
+  return doc;
+}
+
+double headlessEpisodesPerSecond(const NodeRegistry& reg, const std::string& file, long episodes) {
+  LoadResult r = loadGraphFile(file, reg);
+  r.graph->resetAll();
+  app::clearUpperVectorState();  // Qt's painting just above left it dirty on this thread
+  auto* loop = static_cast<EpisodeLoop*>(r.graph->find("loop"));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long e = 0; e < episodes; ++e) loop->runEpisode(e);
+  return episodes / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication qapp(argc, argv);
+  app::clearUpperVectorState();
+  std::string json_file;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--json") json_file = argv[i + 1];
+  NodeRegistry reg;
+  registerAllNodes(reg);
+
+  // Load: the document, the canvas items, and the problems check, as opening a file does.
+  const Json big = bigGraph(500, 1000);
+  app::GraphDocument doc(reg);
+  QUndoStack undo;
+  app::GraphScene scene(&doc, &undo);
+  app::GraphView view(&scene);
+  view.resize(1920, 1080);
+  QElapsedTimer t;
+  t.start();
+  doc.fromJson(big);
+  const auto problems = doc.validate();
+  const double load_ms = t.nsecsElapsed() / 1e6;
+  const int link_count = static_cast<int>(doc.links().size());
+
+  // Repaint: the whole view, fitted to the graph, into an image the size of a 1080p screen.
+  view.fitAll();
+  QImage img(1920, 1080, QImage::Format_ARGB32_Premultiplied);
+  const int reps = 10;
+  t.restart();
+  for (int i = 0; i < reps; ++i) {
+    QPainter p(&img);
+    view.render(&p);
+  }
+  const double repaint_ms = t.nsecsElapsed() / 1e6 / reps;
+
+  // A run with the app attached and plotting, against the same run with no app.
+  const std::string dcob = std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/maze2d/dcob.json";
+  const long episodes = 10000;
+  const double bare = headlessEpisodesPerSecond(reg, dcob, episodes);
+  app::MainWindow w(reg, {.offer_recovery = false});
+  w.resize(1600, 1000);
+  w.show();
+  w.openFile(QString::fromStdString(dcob));
+  QSignalSpy finished(w.runner(), &app::RunController::episodeFinished);
+  t.restart();
+  w.startRun(episodes);
+  while (finished.count() < episodes) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  const double attached = episodes / (t.nsecsElapsed() / 1e9);
+
+  std::printf("canvas: %d nodes, %d links loaded in %.1f ms (%zu problems); repaint at 1920x1080 "
+              "%.2f ms\n",
+              static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
+              repaint_ms);
+  std::printf("dcob.json, %ld episodes: %.0f episodes/s with the app attached, %.0f with no app "
+              "(%.0f%%)\n",
+              episodes, attached, bare, 100 * attached / bare);
+  if (!json_file.empty()) {
+    Json out = {{"load_ms", load_ms}, {"repaint_ms", repaint_ms}, {"episodes_per_s_app", attached},
+                {"episodes_per_s_bare", bare}};
+    std::ofstream(json_file) << out.dump(2) << "\n";
+  }
+  return 0;
+}
