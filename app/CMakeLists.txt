@@ -8,6 +8,7 @@ add_library(skygraph_app STATIC
   inspector/inspector.cpp
   run/run_controller.cpp
   run/maze_sampler.cpp
+  run/probes.cpp
   window/main_window.cpp
 )
 file(GLOB app_view_sources CONFIGURE_DEPENDS

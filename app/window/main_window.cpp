@@ -28,6 +28,8 @@
 #include "app/inspector/inspector.h"
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
+#include "app/plots/probe_plot.h"
+#include "app/run/probes.h"
 #include "app/run/maze_sampler.h"
 #include "engine/run/atomic_file.h"
 
@@ -126,6 +128,12 @@ void MainWindow::buildDocks() {
   });
   plot_ = new LearningCurvePlot(this);
   dock(tr("Learning curve"), "curve", plot_, Qt::BottomDockWidgetArea);
+  probe_plot_ = new ProbePlot(this);
+  probe_plot_->setTimeLabel(tr("simulated time (s)"));
+  QDockWidget* probes = dock(tr("Probes"), "probes", probe_plot_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(findChild<QDockWidget*>("curve"), probes);
+  findChild<QDockWidget*>("curve")->raise();
+  probes_ = std::make_shared<Probes>();
   maze_ = new MazeView(this);
   QDockWidget* maze_dock = dock(tr("Maze"), "maze", maze_, Qt::RightDockWidgetArea);
   resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
@@ -199,6 +207,14 @@ void MainWindow::buildActions() {
   edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
   edit->addAction(tr("Select &All"), QKeySequence::SelectAll, scene_, [this] { scene_->selectAll(); });
   edit->addSeparator();
+  edit->addAction(tr("&Probe the selected node's outputs"), QKeySequence(Qt::CTRL | Qt::Key_P), this,
+                  [this] {
+                    const QStringList ids = scene_->selectedNodeIds();
+                    int n = 0;
+                    for (const QString& id : ids) n += probe(id);
+                    status_->setText(n ? tr("Probing %1 out-ports; see the Probes tab.").arg(n)
+                                       : tr("Select a node with real or integer out-ports to probe."));
+                  });
   edit->addAction(tr("Add node..."), this, [this] {
     const QPoint c = view_->viewport()->rect().center();
     view_->openQuickAdd(view_->mapToScene(c), view_->viewport()->mapToGlobal(c));
@@ -406,18 +422,55 @@ bool MainWindow::startRun(long episodes, bool paused) {
     status_->setText(tr("The graph cannot run yet: see Problems."));
     return false;
   }
-  plot_run_ = plot_->addRun(tr("seed %1").arg(seed_->value()));
+  // Runs of one graph form one group, so the plot can show their mean and spread.
+  plot_run_ = plot_->addRun(tr("seed %1").arg(seed_->value()), doc_->path());
   installSampler();
   if (!paused) runner_->run();
   return true;
 }
 
+int MainWindow::probe(const QString& id, const QString& port) {
+  const DocNode* n = doc_->node(id);
+  const NodeType* type = n ? registry_.find(n->type.toStdString()) : nullptr;
+  if (!type) return 0;
+  int added = 0;
+  for (const PortSpec& p : type->ports) {
+    const bool numeric = p.kind == PortKind::DataOut && (p.type->name == "real" || p.type->name == "int");
+    if (!numeric || (!port.isEmpty() && port.toStdString() != p.name)) continue;
+    const std::string label = id.toStdString() + "." + p.name;
+    if (probe_plot_->findSeries(QString::fromStdString(label)) < 0)
+      probe_plot_->addSeries(QString::fromStdString(label));
+    if (std::find(probe_labels_.begin(), probe_labels_.end(), label) == probe_labels_.end())
+      probe_labels_.push_back(label);
+    // The port is read on the engine thread, from the running graph (when there is one).
+    runner_->inspect([probes = probes_, label](Graph& g) { probes->add(g, label); });
+    ++added;
+  }
+  return added;
+}
+
 void MainWindow::installSampler() {
   auto sampler = std::make_shared<MazeSampler>();
-  runner_->setSampler([this, sampler](Graph& g, EpisodeLoop& loop, bool settled) {
+  // Probes chosen before this run start again on the new graph.
+  const auto labels = probe_labels_;
+  probes_->clear();
+  runner_->inspect([probes = probes_, labels](Graph& g) {
+    for (const auto& l : labels) probes->add(g, l);
+  });
+  runner_->setSampler([this, sampler, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
     if (auto snap = sampler->sample(g, loop, settled))
       QMetaObject::invokeMethod(maze_, [m = maze_, s = *snap] { m->setSnapshot(s); },
                                 Qt::QueuedConnection);
+    if (settled) return;
+    auto values = probes->sample(g, loop);
+    if (!values.empty())
+      QMetaObject::invokeMethod(probe_plot_, [p = probe_plot_, v = std::move(values)] {
+        for (const ProbeSample& s : v) {
+          int i = p->findSeries(s.label);
+          if (i < 0) i = p->addSeries(s.label);
+          p->append(i, s.time, s.value);
+        }
+      }, Qt::QueuedConnection);
   });
 }
 

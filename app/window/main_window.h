@@ -25,6 +25,8 @@ class Palette;
 class Inspector;
 class LearningCurvePlot;
 class MazeView;
+class ProbePlot;
+class Probes;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +44,9 @@ class MainWindow : public QMainWindow {
   GraphView* view() const { return view_; }
   LearningCurvePlot* plot() const { return plot_; }
   MazeView* mazeView() const { return maze_; }
+  ProbePlot* probePlot() const { return probe_plot_; }
+  // Plots the numeric out-ports of node `id` (all of them when `port` is empty) while runs go.
+  int probe(const QString& id, const QString& port = QString());
   RunController* runner() const { return runner_; }
   Inspector* inspector() const { return inspector_; }
   QListWidget* problemsList() const { return problems_; }
@@ -90,6 +95,9 @@ class MainWindow : public QMainWindow {
   QListWidget* problems_ = nullptr;
   LearningCurvePlot* plot_ = nullptr;
   MazeView* maze_ = nullptr;
+  ProbePlot* probe_plot_ = nullptr;
+  std::shared_ptr<Probes> probes_;
+  std::vector<std::string> probe_labels_;  // what the user probed, for this run and the next
   RunController* runner_ = nullptr;
   QLabel* status_ = nullptr;
   QSpinBox* seed_ = nullptr;

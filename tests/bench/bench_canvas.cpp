@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QPainter>
 #include <QSignalSpy>
+#include <QTimer>
 #include <QUndoStack>
 #include <chrono>
 #include <cstdio>
@@ -94,22 +95,40 @@ int main(int argc, char** argv) {
   w.resize(1600, 1000);
   w.show();
   w.openFile(QString::fromStdString(dcob));
+  // Throughput: the app as it is, plotting and drawing the maze.
   QSignalSpy finished(w.runner(), &app::RunController::episodeFinished);
   t.restart();
   w.startRun(episodes);
   while (finished.count() < episodes) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
   const double attached = episodes / (t.nsecsElapsed() / 1e9);
+  // Responsiveness in a second run: the longest gap between ticks of a 5 ms timer whose every
+  // tick repaints the canvas, as a user's pan would, while the engine runs flat out.
+  QElapsedTimer gap;
+  double longest_ms = 0;
+  QTimer tick;
+  tick.setInterval(5);
+  QObject::connect(&tick, &QTimer::timeout, [&] {
+    longest_ms = std::max(longest_ms, gap.nsecsElapsed() / 1e6);
+    w.view()->viewport()->repaint();
+    gap.restart();
+  });
+  finished.clear();
+  w.startRun(episodes);
+  gap.start();
+  tick.start();
+  while (finished.count() < episodes) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  tick.stop();
 
   std::printf("canvas: %d nodes, %d links loaded in %.1f ms (%zu problems); repaint at 1920x1080 "
               "%.2f ms\n",
               static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
               repaint_ms);
   std::printf("dcob.json, %ld episodes: %.0f episodes/s with the app attached, %.0f with no app "
-              "(%.0f%%)\n",
-              episodes, attached, bare, 100 * attached / bare);
+              "(%.0f%%); longest GUI frame during the run %.1f ms\n",
+              episodes, attached, bare, 100 * attached / bare, longest_ms);
   if (!json_file.empty()) {
     Json out = {{"load_ms", load_ms}, {"repaint_ms", repaint_ms}, {"episodes_per_s_app", attached},
-                {"episodes_per_s_bare", bare}};
+                {"episodes_per_s_bare", bare}, {"longest_frame_ms", longest_ms}};
     std::ofstream(json_file) << out.dump(2) << "\n";
   }
   return 0;

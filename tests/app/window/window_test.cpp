@@ -11,6 +11,7 @@
 #include "app/document/commands.h"
 #include "engine/core/graph.h"
 #include "app/plots/learning_curve.h"
+#include "app/plots/probe_plot.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
 
@@ -100,6 +101,18 @@ class WindowTest : public QObject {
     QTRY_VERIFY(w.document()->node("generated") != nullptr);
     QTRY_VERIFY(std::find(w.document()->links().begin(), w.document()->links().end(),
                           DocLink{"loop.episode_end", "generated.tick"}) != w.document()->links().end());
+  }
+
+  void aProbedOutPortIsPlottedDuringARun() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    QVERIFY(w.openFile(source("graphs/maze2d/dcob.json")));
+    QCOMPARE(w.probe("learner"), 3);  // alpha, tau, td_error
+    QSignalSpy finished(w.runner(), &RunController::episodeFinished);
+    QVERIFY(w.startRun(30));
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 30, 20000);
+    const int td = w.probePlot()->findSeries("learner.td_error");
+    QVERIFY(td >= 0);
+    QTRY_VERIFY(w.probePlot()->graph(td)->dataCount() > 0);
   }
 
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
