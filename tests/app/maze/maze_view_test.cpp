@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "tests/support/images.h"
 #include "app/maze/colormap.h"
 #include "app/maze/cov_ellipse.h"
 #include "app/maze/maze_snapshot.h"
@@ -15,20 +16,7 @@ using skygraph::app::MazeView;
 
 namespace {
 
-double luminanceVariance(const QImage& image) {
-  double sum = 0.0;
-  double sq = 0.0;
-  const double n = static_cast<double>(image.width()) * image.height();
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) {
-      const double l = qGray(image.pixel(x, y));
-      sum += l;
-      sq += l * l;
-    }
-  }
-  const double mean = sum / n;
-  return sq / n - mean * mean;
-}
+using skygraph::test::luminanceVariance;
 
 int colorDistance(QColor a, QColor b) {
   return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());

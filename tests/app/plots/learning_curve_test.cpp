@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "tests/support/images.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
 #include "app/plots/run_stats.h"
@@ -20,20 +21,7 @@ using skygraph::app::RunStats;
 
 namespace {
 
-double luminanceVariance(const QImage& image) {
-  double sum = 0.0;
-  double sq = 0.0;
-  const double n = static_cast<double>(image.width()) * image.height();
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) {
-      const double l = qGray(image.pixel(x, y));
-      sum += l;
-      sq += l * l;
-    }
-  }
-  const double mean = sum / n;
-  return sq / n - mean * mean;
-}
+using skygraph::test::luminanceVariance;
 
 // A few runs of a rising, noisy return, enough to give a plot lines, bands and a legend.
 void fillSampleRuns(LearningCurvePlot& plot) {
