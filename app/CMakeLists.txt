@@ -5,6 +5,7 @@ set(CMAKE_AUTOMOC ON)
 add_library(skygraph_app STATIC
   document/graph_document.cpp
   document/commands.cpp
+  document/composites.cpp
   inspector/inspector.cpp
   run/run_controller.cpp
   run/maze_sampler.cpp

@@ -97,7 +97,7 @@ void GraphScene::setProblems(const QHash<QString, QStringList>& by_node) {
 void GraphScene::onNodeAdded(const QString& id) {
   const DocNode* n = doc_->node(id);
   if (!n || nodes_.contains(id)) return;
-  auto* item = new NodeItem(*n, doc_->registry().find(n->type.toStdString()));
+  auto* item = new NodeItem(*n, doc_->nodeType(n->type));
   item->setProblems(problems_.value(id));
   addItem(item);
   nodes_.insert(id, item);

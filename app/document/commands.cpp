@@ -100,6 +100,15 @@ SetGraphParamCommand::SetGraphParamCommand(GraphDocument* doc, QString name, Jso
 void SetGraphParamCommand::redo() { doc_->setGraphParam(name_, new_); }
 void SetGraphParamCommand::undo() { doc_->setGraphParam(name_, old_); }
 
+ReplaceDocumentCommand::ReplaceDocumentCommand(GraphDocument* doc, Json before, Json after,
+                                               const QString& text)
+    : doc_(doc), before_(std::move(before)), after_(std::move(after)) {
+  setText(text);
+}
+
+void ReplaceDocumentCommand::redo() { doc_->replace(after_); }
+void ReplaceDocumentCommand::undo() { doc_->replace(before_); }
+
 RenameNodeCommand::RenameNodeCommand(GraphDocument* doc, QString old_id, QString new_id)
     : doc_(doc), old_(std::move(old_id)), new_(std::move(new_id)) {
   setText(QObject::tr("Rename %1 to %2").arg(old_, new_));

@@ -89,6 +89,18 @@ class SetGraphParamCommand : public QUndoCommand {
   Json old_, new_;
 };
 
+// The whole graph before and after an edit that reshapes it (group, ungroup).
+class ReplaceDocumentCommand : public QUndoCommand {
+ public:
+  ReplaceDocumentCommand(GraphDocument* doc, Json before, Json after, const QString& text);
+  void redo() override;
+  void undo() override;
+
+ private:
+  GraphDocument* doc_;
+  Json before_, after_;
+};
+
 class RenameNodeCommand : public QUndoCommand {
  public:
   RenameNodeCommand(GraphDocument* doc, QString old_id, QString new_id);

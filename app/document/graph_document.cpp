@@ -81,9 +81,96 @@ void GraphDocument::fromJson(const Json& doc) {
           links_.push_back({qstr(l["from"]), qstr(l["to"])});
     if (!layout) layOut();
   }
+  rebuildCompositeTypes();
   dirty_ = false;
   Q_EMIT reset();
   Q_EMIT dirtyChanged(false);
+}
+
+void GraphDocument::replace(const Json& doc) {
+  const QString path = path_;
+  fromJson(doc);
+  path_ = path;
+  touch();
+}
+
+QStringList GraphDocument::compositeNames() const {
+  QStringList names;
+  if (rest_.contains("composites") && rest_["composites"].is_object())
+    for (const auto& [name, def] : rest_["composites"].items()) names << qstr(name);
+  return names;
+}
+
+Json GraphDocument::compositeDefinition(const QString& name) const {
+  if (!rest_.contains("composites") || !rest_["composites"].is_object()) return nullptr;
+  const std::string key = str(name);
+  if (!rest_["composites"].contains(key)) return nullptr;
+  const Json& def = rest_["composites"][key];
+  if (def.is_object()) return def;
+  if (!def.is_string()) return nullptr;
+  // A library file, relative to this graph's folder.
+  const QString dir = path_.isEmpty() ? QString(".") : QFileInfo(path_).absolutePath();
+  std::string text;
+  if (!readGraphSource(str(dir + "/" + qstr(def.get<std::string>())), JsonLimits{}, text).empty())
+    return nullptr;
+  const Json lib = Json::parse(text, nullptr, false);
+  if (lib.is_discarded() || !lib.contains("composites") || !lib["composites"].contains(key))
+    return nullptr;
+  const Json& found = lib["composites"][key];
+  return found.is_object() ? found : Json(nullptr);
+}
+
+void GraphDocument::rebuildCompositeTypes() {
+  composite_types_.clear();
+  // Exported ports take the spec of the inner port they stand for; nested composites resolve
+  // in a few rounds (a composite that includes itself just stays unresolved, as the loader says).
+  const QStringList names = compositeNames();
+  for (int round = 0; round < 4; ++round) {
+    for (const QString& name : names) {
+      const Json def = compositeDefinition(name);
+      if (!def.is_object()) continue;
+      NodeType t;
+      t.info = {str(name), "composite", def.value("description", std::string("A composite module."))};
+      std::map<std::string, std::string> inner_types;
+      for (const Json& n : def.value("nodes", Json::array()))
+        inner_types[n.value("id", "")] = n.value("type", "");
+      const Json def_ports = def.value("ports", Json::object());
+      for (const auto& [port, target] : def_ports.items()) {
+        const std::string first = target.is_array() && !target.empty() ? target[0].get<std::string>()
+                                  : target.is_string()                 ? target.get<std::string>()
+                                                                       : std::string();
+        std::string node, inner_port;
+        if (!splitPortLabel(first, node, inner_port)) continue;
+        const NodeType* inner = nodeType(qstr(inner_types[node]));
+        const PortSpec* spec = inner ? inner->port(inner_port) : nullptr;
+        if (!spec) continue;
+        PortSpec exported = *spec;
+        exported.name = port;
+        t.ports.push_back(exported);
+      }
+      const Json def_params = def.value("params", Json::object());
+      for (const auto& [param, decl] : def_params.items()) {
+        ParamSpec p;
+        p.name = param;
+        p.default_value = decl.is_object() ? decl.value("value", Json()) : decl;
+        p.type = p.default_value.is_boolean()           ? typeOf<bool>()
+                 : p.default_value.is_number_integer()  ? typeOf<int>()
+                 : p.default_value.is_number()          ? typeOf<double>()
+                 : p.default_value.is_string()          ? typeOf<std::string>()
+                                                        : typeOf<std::vector<double>>();
+        p.help = decl.is_object() ? decl.value("help", std::string("A composite parameter."))
+                                  : std::string("A composite parameter.");
+        t.params.push_back(p);
+      }
+      composite_types_[name] = std::move(t);
+    }
+  }
+}
+
+const NodeType* GraphDocument::nodeType(const QString& type) const {
+  if (const NodeType* t = registry_.find(str(type))) return t;
+  auto it = composite_types_.find(type);
+  return it == composite_types_.end() ? nullptr : &it->second;
 }
 
 void GraphDocument::layOut() {
@@ -174,8 +261,8 @@ std::optional<QString> GraphDocument::checkLink(const QString& from, const QStri
   const DocNode* a = node(qstr(fn));
   const DocNode* b = node(qstr(tn));
   if (!a || !b) return QString("no such node");
-  const NodeType* ta = registry_.find(str(a->type));
-  const NodeType* tb = registry_.find(str(b->type));
+  const NodeType* ta = nodeType(a->type);
+  const NodeType* tb = nodeType(b->type);
   if (!ta || !tb) return QString("unknown node type");
   const PortSpec* pa = ta->port(fp);
   const PortSpec* pb = tb->port(tp);

@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QPointF>
 #include <QString>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -60,6 +61,16 @@ class GraphDocument : public QObject {
   QString name() const;
   QString description() const;
 
+  // A node type by name: the registry's, or one made from a composite of this document (its
+  // exported ports and parameters), so that the canvas and checkLink treat both alike.
+  const NodeType* nodeType(const QString& type) const;
+  // The definition of composite `name`, inline or from its library file; null when unknown.
+  Json compositeDefinition(const QString& name) const;
+  QStringList compositeNames() const;
+
+  // Replaces the whole graph as one edit (grouping, ungrouping): keeps the path, marks dirty.
+  void replace(const Json& doc);
+
   // An id not used yet, from a type name: "learner", "learner2", ...
   QString freshId(const QString& base) const;
 
@@ -99,12 +110,14 @@ class GraphDocument : public QObject {
 
  private:
   void touch();
+  void rebuildCompositeTypes();
 
   const NodeRegistry& registry_;
   std::vector<DocNode> nodes_;
   std::vector<DocLink> links_;
   Json params_ = Json::object();
   Json rest_ = Json::object();  // every other top-level key, kept as it was
+  std::map<QString, NodeType> composite_types_;
   QString path_;
   bool dirty_ = false;
 };

@@ -104,7 +104,7 @@ void Inspector::commit(const QString& name, const Json& value) {
   }
   const DocNode* n = doc_->node(node_);
   if (!n) return;
-  const auto* type = doc_->registry().find(n->type.toStdString());
+  const auto* type = doc_->nodeType(n->type);
   const ParamSpec* spec = type ? type->param(name.toStdString()) : nullptr;
   if (spec) {
     const QString err = check(*spec, value);
@@ -194,7 +194,7 @@ void Inspector::rebuild() {
     return;
   }
   const DocNode* n = doc_->node(node_);
-  const NodeType* type = n ? doc_->registry().find(n->type.toStdString()) : nullptr;
+  const NodeType* type = n ? doc_->nodeType(n->type) : nullptr;
   if (!n || !type) {
     title_->setText(tr("<b>%1</b>").arg(node_.toHtmlEscaped()));
     help_->setText(n ? tr("Unknown node type '%1'.").arg(n->type) : QString());

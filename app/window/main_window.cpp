@@ -22,6 +22,9 @@
 #include <QUndoStack>
 
 #include "app/canvas/graph_scene.h"
+#include "app/document/commands.h"
+#include "app/document/composites.h"
+#include <QInputDialog>
 #include "app/canvas/graph_view.h"
 #include "app/canvas/node_item.h"
 #include "app/canvas/palette.h"
@@ -55,6 +58,7 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   });
   connect(doc_, &GraphDocument::reset, this, [this] {
     refreshProblems();
+    refreshComposites();
     view_->fitAll();
   });
   connect(doc_, &GraphDocument::dirtyChanged, this, [this] { updateTitle(); });
@@ -207,6 +211,19 @@ void MainWindow::buildActions() {
   edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
   edit->addAction(tr("Select &All"), QKeySequence::SelectAll, scene_, [this] { scene_->selectAll(); });
   edit->addSeparator();
+  edit->addAction(tr("&Group into composite..."), QKeySequence(Qt::CTRL | Qt::Key_G), this, [this] {
+    bool ok = false;
+    const QString name = QInputDialog::getText(this, tr("Group into composite"),
+                                               tr("Name of the new composite type:"),
+                                               QLineEdit::Normal, "Group", &ok);
+    if (!ok) return;
+    const QString err = groupSelection(name);
+    status_->setText(err.isEmpty() ? tr("Grouped into %1.").arg(name) : tr("Cannot group: %1").arg(err));
+  });
+  edit->addAction(tr("&Ungroup composite"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G), this, [this] {
+    const QString err = ungroupSelection();
+    status_->setText(err.isEmpty() ? tr("Ungrouped.") : tr("Cannot ungroup: %1").arg(err));
+  });
   edit->addAction(tr("&Probe the selected node's outputs"), QKeySequence(Qt::CTRL | Qt::Key_P), this,
                   [this] {
                     const QStringList ids = scene_->selectedNodeIds();
@@ -429,9 +446,45 @@ bool MainWindow::startRun(long episodes, bool paused) {
   return true;
 }
 
+QString MainWindow::groupSelection(const QString& name) {
+  static const QRegularExpression valid("^[A-Za-z][A-Za-z0-9_-]*$");
+  if (!valid.match(name).hasMatch())
+    return tr("'%1' is not a type name (a letter, then letters, digits, '_' or '-')").arg(name);
+  if (registry_.find(name.toStdString())) return tr("'%1' is a built-in node type").arg(name);
+  QString err;
+  const Json before = doc_->toJson();
+  const auto after = groupNodes(before, scene_->selectedNodeIds(), name, doc_->freshId(name.toLower()), &err);
+  if (!after) return err;
+  undo_->push(new ReplaceDocumentCommand(doc_, before, *after, tr("Group into %1").arg(name)));
+  return {};
+}
+
+QString MainWindow::ungroupSelection() {
+  const QStringList ids = scene_->selectedNodeIds();
+  if (ids.size() != 1) return tr("select one composite node");
+  const DocNode* n = doc_->node(ids.front());
+  const Json def = n ? doc_->compositeDefinition(n->type) : Json();
+  if (!def.is_object()) return tr("'%1' is not a composite").arg(ids.front());
+  QString err;
+  const Json before = doc_->toJson();
+  const auto after = ungroupNode(before, ids.front(), def, &err);
+  if (!after) return err;
+  undo_->push(new ReplaceDocumentCommand(doc_, before, *after, tr("Ungroup %1").arg(ids.front())));
+  return {};
+}
+
+void MainWindow::refreshComposites() {
+  std::vector<Palette::Composite> list;
+  for (const QString& name : doc_->compositeNames())
+    if (const NodeType* t = doc_->nodeType(name))
+      list.push_back({name, QString::fromStdString(t->info.help)});
+  palette_->setComposites(list);
+  view_->setComposites(list);
+}
+
 int MainWindow::probe(const QString& id, const QString& port) {
   const DocNode* n = doc_->node(id);
-  const NodeType* type = n ? registry_.find(n->type.toStdString()) : nullptr;
+  const NodeType* type = n ? doc_->nodeType(n->type) : nullptr;
   if (!type) return 0;
   int added = 0;
   for (const PortSpec& p : type->ports) {

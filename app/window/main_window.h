@@ -52,6 +52,10 @@ class MainWindow : public QMainWindow {
   QListWidget* problemsList() const { return problems_; }
 
   bool openFile(const QString& path);  // problems are listed, never fatal
+  // Groups the selected nodes into a new composite `name` (one undo step); an error or empty.
+  QString groupSelection(const QString& name);
+  // Expands the selected composite instance back into its nodes; an error or empty.
+  QString ungroupSelection();
   bool saveTo(const QString& path);
   // Starts (or restarts) a run of the document as it is now; false, with problems shown, when
   // the engine refuses it.
@@ -82,6 +86,7 @@ class MainWindow : public QMainWindow {
   void installSampler();
   void onEngineEvent(const QString& json);
   void forwardEdits();
+  void refreshComposites();
   bool runGoing() const;
 
   const NodeRegistry& registry_;
