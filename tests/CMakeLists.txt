@@ -30,7 +30,8 @@ if(SKYGRAPH_BUILD_APP)
     set_target_properties(app_${name} PROPERTIES AUTOMOC ON)
     target_compile_definitions(app_${name} PRIVATE
       SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      SKYGRAPH_APP_BINARY="$<TARGET_FILE:skygraph>")
+      SKYGRAPH_APP_BINARY="$<TARGET_FILE:skygraph>"
+      SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
     add_test(NAME app.${name} COMMAND app_${name})
     set_tests_properties(app.${name} PROPERTIES
       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=/tmp;HOME=${CMAKE_BINARY_DIR}/app-test-home"

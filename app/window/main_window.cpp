@@ -96,6 +96,8 @@ MainWindow::~MainWindow() {
   // signals while it dies; nobody may hear it then.
   undo_->disconnect();
   doc_->disconnect();
+  // The scene announces selection changes while it deletes its items.
+  scene_->disconnect(this);
 }
 
 QString MainWindow::recoveryPath() {

@@ -10,6 +10,7 @@
 
 #include "app/document/commands.h"
 #include "engine/core/graph.h"
+#include "app/canvas/palette.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
 #include "app/window/main_window.h"
@@ -113,6 +114,55 @@ class WindowTest : public QObject {
     const int td = w.probePlot()->findSeries("learner.td_error");
     QVERIFY(td >= 0);
     QTRY_VERIFY(w.probePlot()->graph(td)->dataCount() > 0);
+  }
+
+  void aNewUserBuildsTheTutorialFromAnEmptyCanvasSavesAndRunsItHeadless() {
+    MainWindow w(registry_, {.offer_recovery = false});
+    w.show();
+    QTemporaryDir dir;
+    // The palette alone: search, then Enter, for each node of the maze tutorial.
+    auto* palette = w.findChild<Palette*>();
+    QVERIFY(palette);
+    for (const char* type : {"EpisodeLoop", "Maze2D", "NGnet", "RadialActions", "LinearQ", "QLambda"}) {
+      palette->setFilter(type);
+      QVERIFY2(palette->visibleTypes().contains(type), type);
+      QTest::keyClick(palette->searchBox(), Qt::Key_Return);
+    }
+    QCOMPARE(static_cast<int>(w.document()->nodes().size()), 6);
+    // The ids the canvas gave them, by type.
+    QHash<QString, QString> id;
+    for (const DocNode& n : w.document()->nodes()) id[n.type] = n.id;
+    const std::pair<const char*, const char*> links[] = {
+        {"EpisodeLoop.episode_start", "Maze2D.episode_start"},
+        {"EpisodeLoop.episode_start", "QLambda.episode_start"},
+        {"EpisodeLoop.control_step", "RadialActions.control_step"},
+        {"EpisodeLoop.control_step", "Maze2D.control_step"},
+        {"RadialActions.command", "Maze2D.command"}, {"Maze2D.state", "NGnet.state"},
+        {"NGnet.features", "QLambda.features"}, {"NGnet.size", "LinearQ.feature_count"},
+        {"LinearQ.avf", "QLambda.avf"}, {"RadialActions.size", "LinearQ.action_count"},
+        {"QLambda.action", "RadialActions.execute"}, {"QLambda.action", "EpisodeLoop.action"},
+        {"RadialActions.action_end", "QLambda.action_end"}, {"Maze2D.reward", "QLambda.reward"},
+        {"Maze2D.reward", "EpisodeLoop.reward"}, {"Maze2D.end", "EpisodeLoop.end_episode"},
+        {"EpisodeLoop.episode_end", "QLambda.episode_end"}};
+    auto label = [&](const char* typed) {
+      const QString t(typed);
+      return id[t.section('.', 0, 0)] + "." + t.section('.', 1);
+    };
+    for (const auto& [from, to] : links) {
+      const auto refused = w.document()->checkLink(label(from), label(to));
+      QVERIFY2(!refused, qPrintable(refused.value_or("")));
+      w.undoStack()->push(new AddLinkCommand(w.document(), {label(from), label(to)}));
+    }
+    w.undoStack()->push(new SetParamCommand(w.document(), id["RadialActions"], "directions", Json(4)));
+    QVERIFY(w.document()->validate().empty());
+    const QString file = dir.filePath("my_tutorial.json");
+    QVERIFY(w.saveTo(file));
+    QVERIFY(!w.document()->isDirty());
+    QProcess run;
+    run.start(SKYGRAPH_RUN_BINARY, {"run", file, "--episodes", "20", "--out", dir.filePath("run")});
+    QVERIFY(run.waitForFinished(60000));
+    QCOMPARE(run.exitCode(), 0);
+    QVERIFY(QFile::exists(dir.filePath("run/episodes.csv")));
   }
 
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
