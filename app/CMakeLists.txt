@@ -11,6 +11,7 @@ add_library(skygraph_app STATIC
   run/maze_sampler.cpp
   run/probes.cpp
   window/main_window.cpp
+  window/composite_editor.cpp
 )
 file(GLOB app_view_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/canvas/*.cpp

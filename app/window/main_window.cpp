@@ -24,6 +24,7 @@
 #include "app/canvas/graph_scene.h"
 #include "app/document/commands.h"
 #include "app/document/composites.h"
+#include "app/window/composite_editor.h"
 #include <QInputDialog>
 #include "app/canvas/graph_view.h"
 #include "app/canvas/node_item.h"
@@ -68,6 +69,10 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   connect(scene_, &QGraphicsScene::selectionChanged, this, [this] {
     const QStringList ids = scene_->selectedNodeIds();
     inspector_->showNode(ids.size() == 1 ? ids.front() : QString());
+  });
+  connect(scene_, &GraphScene::nodeDoubleClicked, this, [this](const QString& id) {
+    const DocNode* n = doc_->node(id);
+    if (n && !registry_.find(n->type.toStdString())) openComposite(id);
   });
   connect(scene_, &GraphScene::linkRefused, this,
           [this](const QString& why) { status_->setText(tr("Link refused: %1").arg(why)); });
@@ -225,6 +230,11 @@ void MainWindow::buildActions() {
   edit->addAction(tr("&Ungroup composite"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_G), this, [this] {
     const QString err = ungroupSelection();
     status_->setText(err.isEmpty() ? tr("Ungrouped.") : tr("Cannot ungroup: %1").arg(err));
+  });
+  edit->addAction(tr("&Open composite"), QKeySequence(Qt::CTRL | Qt::Key_Return), this, [this] {
+    const QStringList ids = scene_->selectedNodeIds();
+    const QString err = ids.size() == 1 ? openComposite(ids.front()) : tr("select one composite node");
+    if (!err.isEmpty()) status_->setText(tr("Cannot open: %1").arg(err));
   });
   edit->addAction(tr("&Probe the selected node's outputs"), QKeySequence(Qt::CTRL | Qt::Key_P), this,
                   [this] {
@@ -472,6 +482,21 @@ QString MainWindow::ungroupSelection() {
   const auto after = ungroupNode(before, ids.front(), def, &err);
   if (!after) return err;
   undo_->push(new ReplaceDocumentCommand(doc_, before, *after, tr("Ungroup %1").arg(ids.front())));
+  return {};
+}
+
+QString MainWindow::openComposite(const QString& id) {
+  const DocNode* n = doc_->node(id);
+  if (!n) return tr("no node '%1'").arg(id);
+  const Json whole = doc_->toJson();
+  const std::string type = n->type.toStdString();
+  if (!whole.contains("composites") || !whole["composites"].contains(type))
+    return tr("'%1' is not a composite").arg(id);
+  if (!whole["composites"][type].is_object())
+    return tr("%1 comes from a library file; edit it there").arg(n->type);
+  auto* editor = new CompositeEditor(doc_, undo_, n->type, this);
+  editor->setAttribute(Qt::WA_DeleteOnClose);
+  editor->show();
   return {};
 }
 

@@ -56,6 +56,8 @@ class MainWindow : public QMainWindow {
   QString groupSelection(const QString& name);
   // Expands the selected composite instance back into its nodes; an error or empty.
   QString ungroupSelection();
+  // Opens the composite that node `id` instantiates in an editor of its own; an error or empty.
+  QString openComposite(const QString& id);
   bool saveTo(const QString& path);
   // Starts (or restarts) a run of the document as it is now; false, with problems shown, when
   // the engine refuses it.

@@ -286,7 +286,7 @@ TEST(BadGraphFile, LibraryTooLarge) {
   fs::remove_all(dir);
 }
 
-// --- The command line -------------------------------------------------------------------------
+// The command line.
 
 struct CliResult {
   int code = -1;

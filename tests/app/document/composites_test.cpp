@@ -5,6 +5,7 @@
 #include "app/document/commands.h"
 #include "app/document/composites.h"
 #include "app/document/graph_document.h"
+#include "app/window/composite_editor.h"
 #include "engine/file/graph_file.h"
 #include "nodes/register_all.h"
 
@@ -67,6 +68,32 @@ class CompositesTest : public QObject {
     QVERIFY2(problems.empty(), problems.empty() ? "" : problems.front().format().c_str());
     // The instance's parameter ($slip of the graph) went back into the node.
     QVERIFY(doc.node("world_walk")->params["slip"] == Json("$slip"));
+  }
+
+  void editingInsideWritesTheDefinitionBackAsOneUndoStep() {
+    GraphDocument doc(registry_);
+    QCOMPARE(doc.load(source("graphs/maze2d/dcob.json")), QString());
+    QString err;
+    doc.replace(*groupNodes(doc.toJson(), {"bf", "q", "learner"}, "Agent", "agent", &err));
+    QUndoStack undo;
+    const Json before = doc.toJson();
+    CompositeEditor editor(&doc, &undo, "Agent");
+    QCOMPARE(static_cast<int>(editor.document()->nodes().size()), 3);
+    editor.undoStack()->push(new SetParamCommand(editor.document(), "learner", "gamma", Json(0.5)));
+    editor.undoStack()->push(new AddItemsCommand(editor.document(), {{"steps", "Counter", Json::object(), {}}},
+                                                 {{"learner.action", "steps.tick"}}, "add"));
+    editor.apply();
+    QCOMPARE(undo.count(), 1);
+    const Json def = doc.compositeDefinition("Agent");
+    bool found = false;
+    for (const Json& n : def["nodes"])
+      if (n["id"] == "learner") found = n["params"]["gamma"] == Json(0.5);
+    QVERIFY(found);
+    QCOMPARE(static_cast<int>(def["nodes"].size()), 4);
+    QVERIFY(!def.contains("composites"));  // the graph's other composites stay in the graph
+    QVERIFY(doc.validate().empty());
+    undo.undo();
+    QCOMPARE(QString::fromStdString(doc.toJson().dump()), QString::fromStdString(before.dump()));
   }
 
   void theEpisodeLoopCannotBeGrouped() {
