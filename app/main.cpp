@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
                         cli.isSet(shot_maze);
   skygraph::NodeRegistry registry;
   skygraph::registerAllNodes(registry);
-  skygraph::app::MainWindow window(registry, {.offer_recovery = !scripted});
+  // A scripted run looks the same whatever the last interactive session left in the settings.
+  skygraph::app::MainWindow window(registry,
+                                   {.offer_recovery = !scripted, .restore_settings = !scripted});
   if (cli.isSet(theme)) window.setTheme(cli.value(theme));
   window.setSeed(cli.value(seed).toInt());
   window.resize(1600, 1000);

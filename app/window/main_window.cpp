@@ -86,9 +86,11 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   });
 
   QSettings s;
-  restoreGeometry(s.value("window/geometry").toByteArray());
-  restoreState(s.value("window/state").toByteArray());
-  setTheme(s.value("window/theme", "light").toString());
+  if (options_.restore_settings) {
+    restoreGeometry(s.value("window/geometry").toByteArray());
+    restoreState(s.value("window/state").toByteArray());
+  }
+  setTheme(options_.restore_settings ? s.value("window/theme", "light").toString() : "light");
   rebuildRecentMenu();
   doc_->clear();
   updateTitle();
@@ -150,7 +152,7 @@ void MainWindow::buildDocks() {
   resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
   resizeDocks({maze_dock}, {560}, Qt::Horizontal);
   resizeDocks({findChild<QDockWidget*>("palette")}, {230}, Qt::Horizontal);
-  resizeDocks({findChild<QDockWidget*>("curve")}, {300}, Qt::Vertical);
+  resizeDocks({findChild<QDockWidget*>("curve")}, {340}, Qt::Vertical);
   resizeDocks({findChild<QDockWidget*>("problems"), findChild<QDockWidget*>("curve")}, {300, 900},
               Qt::Horizontal);
 }
@@ -324,7 +326,7 @@ void MainWindow::setTheme(const QString& name) {
     p = QApplication::style()->standardPalette();
   }
   QApplication::setPalette(p);
-  QSettings().setValue("window/theme", theme_);
+  if (options_.restore_settings) QSettings().setValue("window/theme", theme_);
 }
 
 void MainWindow::setSeed(int seed) { seed_->setValue(seed); }
@@ -658,9 +660,11 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   runner_->stop();
-  QSettings s;
-  s.setValue("window/geometry", saveGeometry());
-  s.setValue("window/state", saveState());
+  if (options_.restore_settings) {
+    QSettings s;
+    s.setValue("window/geometry", saveGeometry());
+    s.setValue("window/state", saveState());
+  }
   QFile::remove(recoveryPath());
   e->accept();
 }

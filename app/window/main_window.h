@@ -33,7 +33,8 @@ class MainWindow : public QMainWindow {
 
  public:
   struct Options {
-    bool offer_recovery = true;  // off in scripted runs and tests
+    bool offer_recovery = true;    // off in scripted runs and tests
+    bool restore_settings = true;  // window layout and theme of the last session
   };
   MainWindow(const NodeRegistry& registry, Options options, QWidget* parent = nullptr);
   ~MainWindow() override;

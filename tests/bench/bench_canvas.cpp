@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   const std::string dcob = std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/maze2d/dcob.json";
   const long episodes = 10000;
   const double bare = headlessEpisodesPerSecond(reg, dcob, episodes);
-  app::MainWindow w(reg, {.offer_recovery = false});
+  app::MainWindow w(reg, {.offer_recovery = false, .restore_settings = false});
   w.resize(1600, 1000);
   w.show();
   w.openFile(QString::fromStdString(dcob));

@@ -44,7 +44,7 @@ class WindowTest : public QObject {
   }
 
   void aShortRunFillsTheLearningCurve() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     w.show();
     QVERIFY(w.openFile(source("graphs/maze2d/dcob.json")));
     QSignalSpy finished(w.runner(), &RunController::episodeFinished);
@@ -55,7 +55,7 @@ class WindowTest : public QObject {
   }
 
   void aRunCanBePausedAndSteppedByEpisode() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
     QSignalSpy finished(w.runner(), &RunController::episodeFinished);
     QVERIFY(w.startRun(100, /*paused=*/true));
@@ -75,7 +75,7 @@ class WindowTest : public QObject {
   }
 
   void canvasEditsDuringARunReachTheEngineAtASafePoint() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
     QSignalSpy finished(w.runner(), &RunController::episodeFinished);
     QVERIFY(w.startRun(50, /*paused=*/true));
@@ -91,7 +91,7 @@ class WindowTest : public QObject {
   }
 
   void modulesTheEngineAddsAppearOnTheCanvas() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
     QSignalSpy finished(w.runner(), &RunController::episodeFinished);
     QVERIFY(w.startRun(50, /*paused=*/true));
@@ -105,7 +105,7 @@ class WindowTest : public QObject {
   }
 
   void aProbedOutPortIsPlottedDuringARun() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("graphs/maze2d/dcob.json")));
     QCOMPARE(w.probe("learner"), 3);  // alpha, tau, td_error
     QSignalSpy finished(w.runner(), &RunController::episodeFinished);
@@ -117,7 +117,7 @@ class WindowTest : public QObject {
   }
 
   void aNewUserBuildsTheTutorialFromAnEmptyCanvasSavesAndRunsItHeadless() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     w.show();
     QTemporaryDir dir;
     // The palette alone: search, then Enter, for each node of the maze tutorial.
@@ -166,7 +166,7 @@ class WindowTest : public QObject {
   }
 
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
-    MainWindow w(registry_, {.offer_recovery = false});
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("tests/engine/bad_graphs/several_problems.json")));
     QCOMPARE(w.problemsList()->count(), 7);
     QVERIFY(!w.startRun(5));
@@ -175,14 +175,14 @@ class WindowTest : public QObject {
   void crashRecoveryRestoresTheLastEdit() {
     Json edited;
     {
-      MainWindow w(registry_, {.offer_recovery = false});
+      MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
       QVERIFY(w.openFile(source("graphs/tutorial/chain_walk.json")));
       w.undoStack()->push(new SetParamCommand(w.document(), "learner", "alpha", Json(0.7)));
       edited = w.document()->toJson();
       // Destroyed without close(): as if the app had crashed, so the recovery copy stays.
     }
     QVERIFY(QFile::exists(MainWindow::recoveryPath()));
-    MainWindow again(registry_, {.offer_recovery = false});
+    MainWindow again(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(again.restoreRecovery());
     QVERIFY(again.document()->node("learner")->params["alpha"] == Json(0.7));
     QCOMPARE(QString::fromStdString(again.document()->toJson().dump()),
