@@ -1,0 +1,119 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <vector>
+
+// Forward declarations of ODE's opaque handles keep <ode/ode.h> out of every includer.
+struct dxWorld;
+struct dxSpace;
+struct dxBody;
+struct dxGeom;
+struct dxJoint;
+struct dxJointGroup;
+
+namespace skygraph::humanoid {
+
+inline constexpr int kLinkCount = 18;
+inline constexpr int kJointCount = 17;
+inline constexpr int kStateDim = 47;
+
+// One collision/visual primitive in world coordinates, enough to draw the robot without ODE.
+struct Shape {
+  enum class Kind { box, capsule, sphere };
+  Kind kind = Kind::box;
+  int link = 0;
+  // box: edge lengths x, y, z; capsule: radius, cylinder length (axis = local z); sphere: radius.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+struct JointRange {
+  double lo = 0;
+  double hi = 0;
+};
+
+struct HumanoidOptions {
+  // The exact (Dantzig LCP) stepper is what SkyAI used; quickstep trades accuracy for speed.
+  bool quick_step = true;
+  int quick_step_iterations = 20;
+  double time_step = 0.0002;
+  double kp = 2.5;
+  double kd = 0.08;
+  double torque_limit = 10.5 * 9.8 / 100.0;
+  // The real actuators cannot exceed the limit, so direct torques are clipped unless a test
+  // deliberately wants to break the simulation.
+  bool clip_direct_torques = true;
+};
+
+// The 18-link, 17-hinge small humanoid of the thesis (SkyAI humanoid01) in ODE, with the PD
+// servo of every joint evaluated at each 0.2 ms physics step.
+class HumanoidModel {
+ public:
+  explicit HumanoidModel(const HumanoidOptions& options = {});
+  ~HumanoidModel();
+  HumanoidModel(const HumanoidModel&) = delete;
+  HumanoidModel& operator=(const HumanoidModel&) = delete;
+
+  // Standing pose, all joints at zero, feet flat on the ground, zero velocities, PD mode with
+  // zero targets.
+  void reset();
+  // The standing pose moved rigidly: `placement` maps the standing frame (origin on the ground
+  // between the feet) to the world; the caller keeps the robot clear of the ground.
+  void reset(const Eigen::Isometry3d& placement);
+
+  // PD mode: each joint servoes to its target (radians).
+  void setTargets(const Eigen::VectorXd& q_target);
+  // Direct mode: the given torques (Nm) are applied until setTargets is called again.
+  void setTorques(const Eigen::VectorXd& torques);
+
+  // Advances by round(dt_total / time_step) physics steps; does nothing once unstable.
+  void step(double dt_total);
+
+  // Root position (centre of the body link), quaternion (w, x, y, z), linear velocity, angular
+  // velocity, 17 joint angles, 17 joint velocities.
+  Eigen::VectorXd state() const;
+  Eigen::VectorXd jointAngles() const;
+  Eigen::VectorXd jointVelocities() const;
+  double bodyHeight() const;
+  // Whether the body box / head touched the ground during the last call to step().
+  bool bodyContact() const { return body_contact_; }
+  bool headContact() const { return head_contact_; }
+  bool unstable() const;
+
+  double totalMass() const;
+  static JointRange jointRange(int i);
+  double time() const { return time_; }
+  const HumanoidOptions& options() const { return options_; }
+  std::vector<Shape> shapes() const;
+
+ private:
+  static void nearCallback(void* data, dxGeom* a, dxGeom* b);
+  void collide(dxGeom* a, dxGeom* b);
+  void build();
+  void applyJointTorques();
+  bool physicsDiverged() const;
+
+  HumanoidOptions options_;
+  dxWorld* world_ = nullptr;
+  dxSpace* space_ = nullptr;
+  dxGeom* ground_ = nullptr;
+  dxJointGroup* contacts_ = nullptr;
+  std::array<dxBody*, kLinkCount> bodies_{};
+  std::array<dxGeom*, kLinkCount> geoms_{};
+  std::array<dxJoint*, kJointCount> joints_{};
+  std::array<Eigen::Vector3d, kLinkCount> standing_position_{};
+
+  Eigen::VectorXd targets_ = Eigen::VectorXd::Zero(kJointCount);
+  Eigen::VectorXd torques_ = Eigen::VectorXd::Zero(kJointCount);
+  bool torque_mode_ = false;
+  bool body_contact_ = false;
+  bool head_contact_ = false;
+  bool diverged_ = false;
+  double time_ = 0;
+};
+
+}  // namespace skygraph::humanoid

@@ -1,0 +1,47 @@
+// The pitfall of DESIGN.md: Qt's GUI library links libOpenGL, so inside the app process the
+// OSMesa renderer must reach OpenGL through OSMesaGetProcAddress. A frame rendered here, with a
+// QApplication alive, must show the scene, not a blank buffer.
+#include <QApplication>
+#include <QSet>
+#include <QTest>
+
+#include "app/run/vector_state.h"
+#include "sims/humanoid/humanoid_model.h"
+#include "sims/render/renderer.h"
+
+using namespace skygraph;
+
+class RenderInAppTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void theHumanoidRendersInsideTheAppProcess() {
+    app::clearUpperVectorState();
+    humanoid::HumanoidModel robot;
+    render::Scene scene;
+    for (const humanoid::Shape& s : robot.shapes()) {
+      render::Shape r;
+      r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Kind::Box
+               : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Kind::Capsule
+                                                          : render::Shape::Kind::Sphere;
+      for (int i = 0; i < 3; ++i) r.size[static_cast<size_t>(i)] = s.size[i];
+      for (int i = 0; i < 3; ++i) r.position[static_cast<size_t>(i)] = s.position[i];
+      for (int i = 0; i < 9; ++i) r.rotation[static_cast<size_t>(i)] = s.rotation(i / 3, i % 3);
+      scene.shapes.push_back(r);
+    }
+    scene.grid_spacing = 0.1;
+    scene.follow = {0, 0, 0.15};
+    render::Camera cam;
+    cam.distance = 0.9;
+    render::Renderer renderer(320, 240);
+    const render::Image img = renderer.render(scene, cam);
+    QCOMPARE(img.width, 320);
+    QSet<quint32> colors;
+    for (size_t i = 0; i + 3 < img.rgba.size(); i += 4 * 7)
+      colors.insert((quint32(img.rgba[i]) << 16) | (quint32(img.rgba[i + 1]) << 8) | img.rgba[i + 2]);
+    QVERIFY2(colors.size() > 100, "the frame is blank or nearly so");
+  }
+};
+
+QTEST_MAIN(RenderInAppTest)
+#include "render_in_app_test.moc"

@@ -1,0 +1,251 @@
+#include "sims/humanoid/humanoid_model.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace skygraph::humanoid {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStandingRoot = 0.242095;
+
+double lowestPoint(const std::vector<Shape>& shapes) {
+  double low = std::numeric_limits<double>::infinity();
+  for (const Shape& s : shapes) {
+    switch (s.kind) {
+      case Shape::Kind::sphere:
+        low = std::min(low, s.position.z() - s.size.x());
+        break;
+      case Shape::Kind::capsule: {
+        const Eigen::Vector3d axis = s.rotation.col(2);
+        low = std::min(low, s.position.z() - std::abs(axis.z()) * 0.5 * s.size.y() - s.size.x());
+        break;
+      }
+      case Shape::Kind::box: {
+        const Eigen::Vector3d half = 0.5 * s.size;
+        low = std::min(low, s.position.z() - s.rotation.row(2).cwiseAbs().dot(half));
+        break;
+      }
+    }
+  }
+  return low;
+}
+
+TEST(HumanoidModel, TotalMassIs1200Grams) {
+  HumanoidModel model;
+  EXPECT_NEAR(model.totalMass(), 1.2, 1.2e-9);
+}
+
+TEST(HumanoidModel, JointRangesMatchTheModel) {
+  const double lo[kJointCount] = {-0.5, -0.5, -0.99,   -0.5, -0.5, -1.0 / 12, -0.5, -0.5, -0.5,
+                                  -0.78, -1,  -1,      -1.0 / 9, -0.5, -0.78, -1,   -1};
+  const double hi[kJointCount] = {0.5,      0.99, 1.0 / 12, 0.5, 0.99,     0.99, 0.5, 1.0 / 9, 0.5,
+                                  1.0 / 18, 1,    1,        0.5, 0.5,      1.0 / 18, 1, 1};
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_NEAR(HumanoidModel::jointRange(j).lo, lo[j] * kPi, 1e-12) << "joint " << j;
+    EXPECT_NEAR(HumanoidModel::jointRange(j).hi, hi[j] * kPi, 1e-12) << "joint " << j;
+  }
+  EXPECT_THROW(HumanoidModel::jointRange(kJointCount), std::out_of_range);
+}
+
+TEST(HumanoidModel, StandingPoseStartsOnTheGround) {
+  HumanoidModel model;
+  const Eigen::VectorXd x = model.state();
+  ASSERT_EQ(x.size(), kStateDim);
+  EXPECT_NEAR(x[2], kStandingRoot, 1e-12);
+  EXPECT_NEAR(x[3], 1.0, 1e-12);
+  EXPECT_TRUE(model.jointAngles().isZero(1e-12));
+  const auto shapes = model.shapes();
+  ASSERT_EQ(shapes.size(), static_cast<size_t>(kLinkCount));
+  // The soles are the lowest points and rest exactly on z = 0.
+  EXPECT_NEAR(lowestPoint(shapes), 0.0, 1e-9);
+  EXPECT_NEAR(shapes[12].position.z() - 0.5 * shapes[12].size.z(), 0.0, 1e-9);
+  EXPECT_NEAR(shapes[17].position.z() - 0.5 * shapes[17].size.z(), 0.0, 1e-9);
+  // Height of the thesis robot: top of the head at 0.328 m.
+  EXPECT_NEAR(shapes[1].position.z() + 0.5 * shapes[1].size.z(), 0.328, 5e-4);
+  // Left/right symmetry of the layout.
+  const std::pair<int, int> mirror[] = {{2, 5}, {3, 6}, {4, 7}, {8, 13}, {9, 14},
+                                        {10, 15}, {11, 16}, {12, 17}};
+  for (auto [l, r] : mirror) {
+    EXPECT_NEAR(shapes[l].position.y(), -shapes[r].position.y(), 1e-12);
+    EXPECT_GT(shapes[l].position.y(), 0.0);
+  }
+}
+
+TEST(HumanoidModel, StandingIsStableForFiveSeconds) {
+  HumanoidModel model;
+  const double z0 = model.bodyHeight();
+  double z_min = z0, z_max = z0;
+  bool touched = false;
+  for (int k = 0; k < 1000; ++k) {
+    model.step(0.005);
+    z_min = std::min(z_min, model.bodyHeight());
+    z_max = std::max(z_max, model.bodyHeight());
+    touched = touched || model.bodyContact() || model.headContact();
+    ASSERT_FALSE(model.unstable()) << "t = " << model.time();
+  }
+  const Eigen::VectorXd x = model.state();
+  std::printf("standing 5 s: body z range [%.6f, %.6f] (start %.6f), xy drift %.2e m, "
+              "max |q| %.2e rad\n",
+              z_min, z_max, z0, x.head<2>().norm(), model.jointAngles().cwiseAbs().maxCoeff());
+  EXPECT_NEAR(model.time(), 5.0, 1e-9);
+  EXPECT_GT(z_min, z0 - 0.005);
+  EXPECT_LT(z_max, z0 + 0.001);
+  EXPECT_LT(x.head<2>().norm(), 0.005);
+  EXPECT_NEAR(x[3], 1.0, 1e-3);
+  EXPECT_FALSE(touched);
+}
+
+TEST(HumanoidModel, LyingOnTheBackTouchesTheBody) {
+  HumanoidModel model;
+  // Rotated -90 degrees about y the front faces up; the heels (0.05 m behind the ankle) are the
+  // lowest points, so lift by just over that.
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  placement.rotate(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  placement.pretranslate(Eigen::Vector3d(0, 0, 0.0505));
+  model.reset(placement);
+  EXPECT_GT(lowestPoint(model.shapes()), 0.0);
+  bool touched = false;
+  for (int k = 0; k < 200 && !touched; ++k) {
+    model.step(0.005);
+    touched = model.bodyContact();
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_FALSE(model.unstable());
+  EXPECT_LT(model.bodyHeight(), 0.05);
+}
+
+TEST(HumanoidModel, TiltedBackwardFallsOver) {
+  HumanoidModel model;
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  placement.rotate(Eigen::AngleAxisd(-0.35, Eigen::Vector3d::UnitY()));
+  model.reset(placement);
+  // The tilt pushes the toes below ground; lift so the robot starts clear of it.
+  placement.pretranslate(Eigen::Vector3d(0, 0, 0.001 - lowestPoint(model.shapes())));
+  model.reset(placement);
+  bool touched = false;
+  for (int k = 0; k < 600 && !touched; ++k) {
+    model.step(0.005);
+    touched = model.bodyContact() || model.headContact();
+    ASSERT_FALSE(model.unstable());
+  }
+  EXPECT_TRUE(touched) << "t = " << model.time();
+  EXPECT_LT(model.bodyHeight(), 0.1);
+}
+
+TEST(HumanoidModel, JointStopsHold) {
+  HumanoidModel model;
+  // The head yaw and the elbows can swing freely without unbalancing the robot.
+  const int joints[] = {0, 3, 6};
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
+  for (int j : joints) target[j] = HumanoidModel::jointRange(j).hi + 1.0;
+  model.setTargets(target);
+  model.step(2.0);
+  for (int j : joints) {
+    const double q = model.jointAngles()[j];
+    EXPECT_NEAR(q, HumanoidModel::jointRange(j).hi, 0.05) << "joint " << j;
+  }
+  for (int j : joints) target[j] = HumanoidModel::jointRange(j).lo - 1.0;
+  model.setTargets(target);
+  model.step(2.0);
+  for (int j : joints) {
+    const double q = model.jointAngles()[j];
+    EXPECT_NEAR(q, HumanoidModel::jointRange(j).lo, 0.05) << "joint " << j;
+  }
+  EXPECT_FALSE(model.unstable());
+}
+
+TEST(HumanoidModel, PdTracksAReachableTarget) {
+  HumanoidModel model;
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
+  target[0] = 0.4;
+  model.setTargets(target);
+  model.step(1.0);
+  EXPECT_NEAR(model.jointAngles()[0], 0.4, 0.02);
+}
+
+TEST(HumanoidModel, MirroredRollCommandsGiveAMirroredPose) {
+  HumanoidModel model;
+  const auto before = model.shapes();
+  // The ranges (J2 [-0.99, 1/12] pi, J5 [-1/12, 0.99] pi) say the left arm abducts with negative
+  // and the right arm with positive angles.
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
+  target[2] = -0.5;
+  target[5] = 0.5;
+  model.setTargets(target);
+  model.step(1.0);
+  const auto after = model.shapes();
+  EXPECT_GT(after[4].position.y(), before[4].position.y() + 0.02);
+  EXPECT_LT(after[7].position.y(), before[7].position.y() - 0.02);
+  EXPECT_NEAR(after[4].position.y(), -after[7].position.y(), 2e-3);
+  EXPECT_NEAR(after[4].position.z(), after[7].position.z(), 2e-3);
+}
+
+TEST(HumanoidModel, HugeDirectTorqueIsClippedAndNeverReachesNaN) {
+  // Clipped to 1.029 Nm on every joint at once, the lightest links still spin at hundreds of
+  // rad/s and a shoulder can pass its stop (measured: by 0.6 rad after 0.12 s in a -O3 build),
+  // which unstable() reports so that a task can end the episode; the state stays finite.
+  HumanoidModel model;
+  model.setTorques(Eigen::VectorXd::Constant(kJointCount, 1e6));
+  for (int i = 0; i < 20; ++i) {
+    model.step(0.1);
+    ASSERT_TRUE(model.state().allFinite()) << "at t = " << model.time();
+  }
+}
+
+TEST(HumanoidModel, UnclippedHugeTorqueIsFlaggedWithoutNaN) {
+  HumanoidOptions o;
+  o.clip_direct_torques = false;
+  HumanoidModel model(o);
+  model.setTorques(Eigen::VectorXd::Constant(kJointCount, 1e6));
+  model.step(0.5);
+  EXPECT_TRUE(model.unstable());
+  const double t = model.time();
+  model.step(0.5);
+  EXPECT_EQ(model.time(), t) << "an unstable model must stop stepping";
+  model.reset();
+  EXPECT_FALSE(model.unstable());
+  EXPECT_TRUE(model.state().allFinite());
+}
+
+TEST(HumanoidModel, NonFiniteCommandsDoNotPoisonTheSimulation) {
+  HumanoidModel model;
+  model.setTargets(Eigen::VectorXd::Constant(kJointCount, std::nan("")));
+  model.step(0.1);
+  EXPECT_TRUE(model.state().allFinite());
+  EXPECT_THROW(model.setTargets(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(HumanoidModel, ResetRestoresTheStandingState) {
+  HumanoidModel model;
+  const Eigen::VectorXd x0 = model.state();
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
+  target[1] = 1.0;
+  model.setTargets(target);
+  model.step(0.5);
+  model.reset();
+  EXPECT_TRUE(model.state().isApprox(x0, 1e-12));
+  EXPECT_EQ(model.time(), 0.0);
+}
+
+TEST(HumanoidModel, SimulationSpeed) {
+  for (bool quick : {true, false}) {
+    HumanoidOptions o;
+    o.quick_step = quick;
+    HumanoidModel model(o);
+    const double sim_seconds = 2.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    model.step(sim_seconds);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s stepper: %.1f simulated s per wall s (%.2f us per 0.2 ms step)\n",
+                quick ? "quick" : "exact", sim_seconds / wall, wall / (sim_seconds / 0.0002) * 1e6);
+    EXPECT_FALSE(model.unstable());
+  }
+}
+
+}  // namespace
+}  // namespace skygraph::humanoid
