@@ -12,6 +12,7 @@
 #include "nodes/util/mtest.h"
 #include "nodes/util/repeater.h"
 #include "sims/chain_walk/chain_walk.h"
+#include "sims/humanoid/humanoid_node.h"
 #include "sims/maze2d/maze2d_node.h"
 
 namespace skygraph {
@@ -25,6 +26,7 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<ChainWalk>();
   r.add<NGnetNode>();
   r.add<Maze2D>();
+  r.add<HumanoidNode>();
   r.add<LinearQNode>();
   r.add<WireFittingNode>();
   r.add<QLambdaNode>();

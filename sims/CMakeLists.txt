@@ -9,6 +9,7 @@ add_library(skygraph_sims
   maze2d/maze2d_world.cpp
   maze2d/maze2d_node.cpp
   humanoid/humanoid_model.cpp
+  humanoid/humanoid_node.cpp
   render/gl_api.cpp
   render/renderer.cpp
   render/bitmap_font.cpp
