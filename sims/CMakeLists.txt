@@ -14,5 +14,6 @@ add_library(skygraph_sims
   render/renderer.cpp
   render/bitmap_font.cpp
   render/png.cpp
+  render/render_run.cpp
 )
 target_link_libraries(skygraph_sims PUBLIC skygraph_engine PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG)

@@ -10,6 +10,7 @@
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
 #include "nodes/register_all.h"
+#include "sims/render/render_run.h"
 
 namespace {
 
@@ -23,6 +24,10 @@ const char* kUsage =
     "      graph.json, run.json, episodes.csv, events.jsonl, checkpoints/.\n"
     "  skygraph-run resume DIR [--episodes N]\n"
     "      Continues the run in DIR from its last checkpoint, up to N episodes in all.\n"
+    "  skygraph-run render GRAPH [--episodes N] [--fps F] [--frames DIR] [--seed S]\n"
+    "                            [--set NAME=VALUE ...]\n"
+    "      Runs N episodes (default 1) and draws the last one as PNG frames, F per simulated\n"
+    "      second (default 10), plus a contact sheet DIR/sheet.png (default DIR: frames).\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
@@ -64,6 +69,8 @@ struct Args {
   long checkpoint_every = 0;
   long keep_checkpoints = 3;
   bool json = false;
+  double fps = 10;
+  std::string frames = "frames";
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -109,6 +116,15 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
     } else if (name == "--keep-checkpoints") {
       if (!parseLong(value, 1, n)) return "--keep-checkpoints needs a whole number >= 1";
       r.keep_checkpoints = n;
+    } else if (name == "--fps") {
+      char* end = nullptr;
+      const double f = std::strtod(value.c_str(), &end);
+      if (value.empty() || *end != '\0' || !(f > 0) || f > 1000)
+        return "--fps needs a number in (0, 1000], not '" + value + "'";
+      r.fps = f;
+    } else if (name == "--frames") {
+      if (value.empty()) return "--frames needs a directory";
+      r.frames = value;
     } else if (name == "--set") {
       const auto eq = value.find('=');
       if (eq == std::string::npos || eq == 0) return "--set needs NAME=VALUE, not '" + value + "'";
@@ -182,6 +198,20 @@ int main(int argc, char** argv) {
     o.arguments = all;
     installInterruptHandlers();
     return startRun(o, registry, std::cout, std::cerr);
+  }
+  if (cmd == "render") {
+    if (auto e = parseArgs(rest, {"--episodes", "--fps", "--frames", "--seed", "--set"}, args);
+        !e.empty())
+      return usage(e);
+    if (args.positional.size() != 1) return usage("render needs exactly one GRAPH file");
+    render::RenderOptions o;
+    o.graph_file = args.positional[0];
+    o.episodes = args.episodes.value_or(1);
+    o.fps = args.fps;
+    o.frames_dir = args.frames;
+    o.seed = args.seed.value_or(1);
+    o.sets = args.sets;
+    return render::renderRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "resume") {
     if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);

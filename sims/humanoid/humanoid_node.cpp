@@ -11,6 +11,26 @@ void HumanoidNode::reset() {
   publish();
 }
 
+void HumanoidNode::appendScene(render::Scene& scene) const {
+  for (const humanoid::Shape& s : model_->shapes()) {
+    render::Shape r;
+    r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Box
+             : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Capsule
+                                                        : render::Shape::Sphere;
+    for (int i = 0; i < 3; ++i) {
+      r.size[static_cast<size_t>(i)] = s.size[i];
+      r.position[static_cast<size_t>(i)] = s.position[i];
+    }
+    for (int i = 0; i < 9; ++i) r.rotation[static_cast<size_t>(i)] = s.rotation(i / 3, i % 3);
+    // The body and head a little darker, so the robot's front reads at a glance.
+    if (s.link <= 1) r.color = {0.55f, 0.6f, 0.7f};
+    scene.shapes.push_back(r);
+  }
+  // The camera follows the body at a fixed height, so a crawl stays in the picture.
+  scene.follow = {state_[0], state_[1], 0.12};
+  scene.grid_spacing = 0.1;
+}
+
 void HumanoidNode::publish() {
   state_ = model_->state();
   body_contact_ = model_->bodyContact();

@@ -5,12 +5,13 @@
 #include "engine/core/module.h"
 #include "engine/core/registry.h"
 #include "sims/humanoid/humanoid_model.h"
+#include "sims/render/scene_source.h"
 
 namespace skygraph {
 
 // The ODE humanoid of section 2.4.2 as a node: each control step it takes the 17 joint targets
 // (or torques) from `command`, advances the simulation by dt, and publishes the whole-body state.
-class HumanoidNode final : public Module {
+class HumanoidNode final : public Module, public render::SceneSource {
  public:
   static NodeInfo info() {
     return {"Humanoid", "sim",
@@ -46,6 +47,7 @@ class HumanoidNode final : public Module {
   void reset() override;
 
   const humanoid::HumanoidModel& model() const { return *model_; }
+  void appendScene(render::Scene& scene) const override;
 
  private:
   void onEpisodeStart(const EpisodeInfo&);

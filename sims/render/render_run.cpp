@@ -1,0 +1,119 @@
+#include "sims/render/render_run.h"
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "engine/core/run_failure.h"
+#include "engine/file/graph_file.h"
+#include "engine/run/episode_loop.h"
+#include "sims/render/png.h"
+#include "sims/render/renderer.h"
+#include "sims/render/scene_source.h"
+
+namespace skygraph::render {
+
+namespace fs = std::filesystem;
+
+int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream& out,
+              std::ostream& err) {
+  if (o.width < 1 || o.height < 1) {
+    err << "error: render: image size " << o.width << "x" << o.height << " is empty\n";
+    return 2;
+  }
+  if (!(o.fps > 0) || o.episodes < 1) {
+    err << "error: render: --fps must be > 0 and --episodes >= 1\n";
+    return 2;
+  }
+  LoadOptions lo;
+  lo.sets = o.sets;
+  lo.seed = o.seed;
+  LoadResult r = loadGraphFile(o.graph_file, registry, lo);
+  if (!r.ok()) {
+    err << formatProblems(r.problems);
+    return 2;
+  }
+  EpisodeLoop* loop = nullptr;
+  std::vector<const SceneSource*> sources;
+  for (const auto& m : r.graph->modules()) {
+    if (auto* l = dynamic_cast<EpisodeLoop*>(m.get())) loop = l;
+    if (auto* s = dynamic_cast<const SceneSource*>(m.get())) sources.push_back(s);
+  }
+  if (sources.empty()) {
+    err << "error: " << o.graph_file.string()
+        << ": nothing to render: no node of the graph draws a scene (a simulator such as "
+           "Humanoid does)\n";
+    return 2;
+  }
+  std::error_code ec;
+  fs::create_directories(o.frames_dir, ec);
+  if (ec) {
+    err << "error: cannot create " << o.frames_dir.string() << ": " << ec.message() << "\n";
+    return 2;
+  }
+  std::vector<Image> frames;
+  std::vector<double> times;
+  try {
+    Renderer renderer(o.width, o.height);
+    r.graph->resetAll();
+    for (long e = 0; e + 1 < o.episodes; ++e) loop->runEpisode(e);
+    // The last episode, drawn every 1/fps of simulated time (and at its start).
+    double next = 0;
+    auto draw = [&] {
+      const double t = static_cast<const OutPort<double>*>(loop->port("time"))->get();
+      if (t + 1e-9 < next) return;
+      next += 1.0 / o.fps;
+      Scene scene;
+      for (const SceneSource* s : sources) s->appendScene(scene);
+      if (scene.shapes.empty()) return;
+      Camera cam;
+      cam.distance = 0.9;
+      frames.push_back(renderer.render(scene, cam));
+      times.push_back(t);
+    };
+    loop->setSafePointHook(draw);
+    draw();
+    loop->runEpisode(o.episodes - 1);
+    loop->setSafePointHook(nullptr);
+  } catch (const RunFailure& f) {
+    err << "error: module '" << f.moduleId() << "': " << f.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    err << "error: render: " << e.what() << "\n";
+    return 3;
+  }
+  for (size_t i = 0; i < frames.size(); ++i) {
+    std::ostringstream name;
+    name << "frame-" << std::setw(5) << std::setfill('0') << i << ".png";
+    if (auto e = writePng(frames[i], (o.frames_dir / name.str()).string()); !e.empty()) {
+      err << "error: " << e << "\n";
+      return 3;
+    }
+  }
+  // The sheet: frames spread evenly over the episode, each with its time.
+  std::vector<Image> picked;
+  std::vector<std::string> labels;
+  const size_t n = std::min(frames.size(), static_cast<size_t>(std::max(1, o.sheet_frames)));
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = n == 1 ? 0 : k * (frames.size() - 1) / (n - 1);
+    picked.push_back(frames[i]);
+    std::ostringstream label;
+    label << "t = " << std::fixed << std::setprecision(2) << times[i] << " s";
+    labels.push_back(label.str());
+  }
+  if (!picked.empty()) {
+    const fs::path sheet = o.frames_dir / "sheet.png";
+    if (auto e = writePng(contactSheet(picked, labels, static_cast<int>(picked.size())), sheet.string());
+        !e.empty()) {
+      err << "error: " << e << "\n";
+      return 3;
+    }
+  }
+  out << "rendered " << frames.size() << " frames of episode " << o.episodes - 1 << " into "
+      << o.frames_dir.string() << " (contact sheet: " << (o.frames_dir / "sheet.png").string()
+      << ")\n";
+  return 0;
+}
+
+}  // namespace skygraph::render

@@ -1,0 +1,65 @@
+#include "sims/render/render_run.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/run_helpers.h"
+
+namespace skygraph::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isPng(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in && std::string(sig, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+TEST(RenderRun, DrawsTheLastEpisodeAsFramesAndAContactSheet) {
+  const fs::path dir = test::freshDir("render-run");
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/humanoid/stand.json";
+  o.frames_dir = dir;
+  o.fps = 5;
+  o.width = 160;
+  o.height = 120;
+  std::ostringstream out, err;
+  ASSERT_EQ(renderRun(o, test::registry(), out, err), 0) << err.str();
+  // 2 s at 5 frames a second, the start included.
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("frame-", 0) == 0) {
+      ++frames;
+      EXPECT_TRUE(isPng(e.path()));
+    }
+  EXPECT_GE(frames, 10);
+  EXPECT_LE(frames, 11);
+  EXPECT_TRUE(isPng(dir / "sheet.png"));
+  EXPECT_NE(out.str().find("contact sheet"), std::string::npos);
+}
+
+TEST(RenderRun, AGraphWithNothingToDrawIsRefused) {
+  const fs::path dir = test::freshDir("render-run-nothing");
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/tutorial/chain_walk.json";
+  o.frames_dir = dir;
+  std::ostringstream out, err;
+  EXPECT_EQ(renderRun(o, test::registry(), out, err), 2);
+  EXPECT_NE(err.str().find("nothing to render"), std::string::npos) << err.str();
+}
+
+TEST(RenderRun, AZeroSizeImageIsRefused) {
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/humanoid/stand.json";
+  o.width = 0;
+  std::ostringstream out, err;
+  EXPECT_EQ(renderRun(o, test::registry(), out, err), 2);
+  EXPECT_NE(err.str().find("image size 0x480 is empty"), std::string::npos) << err.str();
+}
+
+}  // namespace
+}  // namespace skygraph::render
