@@ -6,7 +6,8 @@
 #include <QTest>
 
 #include "app/run/vector_state.h"
-#include "sims/humanoid/humanoid_model.h"
+#include "nodes/register_all.h"
+#include "sims/render/scene_source.h"
 #include "sims/render/renderer.h"
 
 using namespace skygraph;
@@ -17,20 +18,12 @@ class RenderInAppTest : public QObject {
  private slots:
   void theHumanoidRendersInsideTheAppProcess() {
     app::clearUpperVectorState();
-    humanoid::HumanoidModel robot;
+    NodeRegistry registry;
+    registerAllNodes(registry);
+    auto robot = registry.create("Humanoid");
+    robot->reset();
     render::Scene scene;
-    for (const humanoid::Shape& s : robot.shapes()) {
-      render::Shape r;
-      r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Kind::Box
-               : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Kind::Capsule
-                                                          : render::Shape::Kind::Sphere;
-      for (int i = 0; i < 3; ++i) r.size[static_cast<size_t>(i)] = s.size[i];
-      for (int i = 0; i < 3; ++i) r.position[static_cast<size_t>(i)] = s.position[i];
-      for (int i = 0; i < 9; ++i) r.rotation[static_cast<size_t>(i)] = s.rotation(i / 3, i % 3);
-      scene.shapes.push_back(r);
-    }
-    scene.grid_spacing = 0.1;
-    scene.follow = {0, 0, 0.15};
+    dynamic_cast<const render::SceneSource&>(*robot).appendScene(scene);
     render::Camera cam;
     cam.distance = 0.9;
     render::Renderer renderer(320, 240);
