@@ -4,7 +4,6 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -32,12 +31,12 @@ struct MazeSnapshot {
   double goal_radius = 0.15;
   double half_size = 1.0;
 
-  // Wind of the thesis' eq. B.1: radially outward from the origin, none inside rho_w1,
-  // strength w1 (displacement per control step) for rho_w1 <= |x| < rho_w2, w2 beyond.
+  // The wind (eq. B.1), as the simulator computes it, at the cell centers of a wind_n by wind_n
+  // grid over the plane, row-major from the bottom row; and the radii where its strength steps.
+  int wind_n = 0;
+  std::vector<std::array<double, 2>> wind;
   double rho_w1 = 0.5;
   double rho_w2 = 1.0;
-  double w1 = 0.01;
-  double w2 = 0.08;
 
   std::vector<BfEllipse> bfs;
   std::vector<std::array<double, 2>> targets;     // DCOB target points
@@ -55,13 +54,5 @@ struct MazeSnapshot {
   int episode = -1;  // no caption part when negative
   double episode_return = std::numeric_limits<double>::quiet_NaN();
 };
-
-// Eq. B.1 at (x, y).
-inline std::array<double, 2> windAt(const MazeSnapshot& m, double x, double y) {
-  const double r = std::hypot(x, y);
-  if (r < m.rho_w1 || r == 0.0) return {0.0, 0.0};
-  const double w = r < m.rho_w2 ? m.w1 : m.w2;
-  return {x / r * w, y / r * w};
-}
 
 }  // namespace skygraph::app

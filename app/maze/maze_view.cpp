@@ -293,7 +293,10 @@ void MazeView::paintHeatMap(QPainter& p, const QRectF& plane) const {
 
 void MazeView::paintWind(QPainter& p, const QRectF& plane, const QColor& ink) const {
   const MazeSnapshot& m = snapshot_;
-  const double wmax = std::max(std::abs(m.w1), std::abs(m.w2));
+  const int n = m.wind_n;
+  if (n <= 0 || m.wind.size() != static_cast<size_t>(n) * static_cast<size_t>(n)) return;
+  double wmax = 0.0;
+  for (const auto& w : m.wind) wmax = std::max(wmax, std::hypot(w[0], w[1]));
   if (wmax <= 0.0) return;
   p.save();
   const double side = plane.width();
@@ -305,15 +308,14 @@ void MazeView::paintWind(QPainter& p, const QRectF& plane, const QColor& ink) co
     if (r > 0.0) p.drawEllipse(origin, toCanvasLength(plane, r), toCanvasLength(plane, r));
   }
 
-  constexpr int kGrid = 11;
   const double h = m.half_size;
-  const double spacing = 2.0 * h / kGrid;
+  const double spacing = 2.0 * h / n;
   p.setPen(QPen(alpha(ink, 0.42), std::max(1.0, side * 0.0022), Qt::SolidLine, Qt::RoundCap));
-  for (int i = 0; i < kGrid; ++i) {
-    for (int j = 0; j < kGrid; ++j) {
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
       const double x = -h + (i + 0.5) * spacing;
       const double y = -h + (j + 0.5) * spacing;
-      const auto w = windAt(m, x, y);
+      const auto& w = m.wind[static_cast<size_t>(j * n + i)];
       const double s = std::hypot(w[0], w[1]);
       if (s <= 0.0) continue;
       // w1 is an eighth of w2 in the thesis; with lengths proportional to strength its arrows

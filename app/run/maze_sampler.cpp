@@ -46,13 +46,19 @@ void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
   base_.goal = {l.goal.x(), l.goal.y()};
   base_.goal_radius = l.goal_radius;
   base_.half_size = l.plane.x1_max;
+  // The wind as the world computes it (eq. B.1), on the view's grid: the formula lives once.
+  base_.rho_w1 = l.wind.rho_w1;
+  base_.rho_w2 = l.wind.rho_w2;
   if (!maze_->world().options().windless) {
-    base_.rho_w1 = l.wind.rho_w1;
-    base_.rho_w2 = l.wind.rho_w2;
-    base_.w1 = l.wind.w1;
-    base_.w2 = l.wind.w2;
-  } else {
-    base_.w1 = base_.w2 = 0;
+    const int n = 11;
+    base_.wind_n = n;
+    const double h = base_.half_size;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector2d w = maze2d::wind(
+            l.wind, Eigen::Vector2d(-h + (i + 0.5) * 2 * h / n, -h + (j + 0.5) * 2 * h / n));
+        base_.wind.push_back({w.x(), w.y()});
+      }
   }
   if (const bf::NGnet* net = network(bf_); net && net->dimension() == 2) {
     for (const auto& b : net->bfs())

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/file/graph_file.h"
+#include "tests/support/cli.h"
 #include "tests/support/test_registry.h"
 
 namespace skygraph {
@@ -288,43 +289,8 @@ TEST(BadGraphFile, LibraryTooLarge) {
 
 // The command line.
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-CliResult runCli(const std::vector<std::string>& args) {
-  // ctest runs tests side by side: each gets its own folder.
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string("bad-graph-cli-") + info->test_suite_name() + "-" + info->name();
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
-  const fs::path dir = test::freshDir(name);
-  std::string cmd = quote(SKYGRAPH_RUN_BINARY);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " </dev/null >" + quote((dir / "out.txt").string()) + " 2>" +
-         quote((dir / "err.txt").string());
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto read = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = read(dir / "out.txt");
-  r.err = read(dir / "err.txt");
-  fs::remove_all(dir);
-  return r;
-}
+using test::CliResult;
+using test::runCli;
 
 TEST(BadGraphCli, ValidateReportsPlaceAndMessage) {
   const std::string file = (badGraphsDir() / "unknown_top_key.json").string();

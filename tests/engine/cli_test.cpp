@@ -9,37 +9,19 @@
 #include <chrono>
 #include <thread>
 
-#include "tests/support/run_helpers.h"
+#include "tests/support/cli.h"
 
 namespace skygraph {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Cli {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-Cli cli(const std::string& args, const fs::path& dir) {
-  const std::string cmd = quote(SKYGRAPH_RUN_BINARY) + " " + args + " </dev/null >" +
-                          quote((dir / "out").string()) + " 2>" + quote((dir / "err").string());
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::readText(dir / "out"),
-          test::readText(dir / "err")};
-}
+using test::runCli;
 
 const std::string kChain = (test::sourceDir() / "graphs/tutorial/chain_walk.json").string();
 
 TEST(Cli, NodesJsonListsEveryRegisteredType) {
-  const fs::path dir = test::freshDir("cli-nodes");
-  Cli r = cli("nodes --json", dir);
+  auto r = runCli({"nodes", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const Json j = Json::parse(r.out);
   ASSERT_EQ(j["nodes"].size(), test::registry().all().size());
@@ -60,8 +42,7 @@ TEST(Cli, NodesJsonListsEveryRegisteredType) {
 }
 
 TEST(Cli, NodesTextNamesTypesPortsAndParams) {
-  const fs::path dir = test::freshDir("cli-nodes-text");
-  Cli r = cli("nodes", dir);
+  auto r = runCli({"nodes"});
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("TabularQ  [rl]"), std::string::npos);
   EXPECT_NE(r.out.find("param alpha : real = 0.1, in [0, 1]"), std::string::npos) << r.out;
@@ -70,19 +51,18 @@ TEST(Cli, NodesTextNamesTypesPortsAndParams) {
 
 TEST(Cli, ValidateRunResumeOnTheShippedGraph) {
   const fs::path dir = test::freshDir("cli-run");
-  Cli v = cli("validate " + quote(kChain), dir);
+  auto v = runCli({"validate", kChain});
   EXPECT_EQ(v.code, 0) << v.err;
   EXPECT_NE(v.out.find(": ok (3 modules, 9 links)"), std::string::npos) << v.out;
   const fs::path run = dir / "run";
-  Cli r = cli("run " + quote(kChain) + " --episodes 30 --seed 4 --set epsilon=0.3 --out " +
-                  quote(run.string()),
-              dir);
+  auto r = runCli({"run", kChain, "--episodes", "30", "--seed", "4", "--set", "epsilon=0.3",
+                   "--out", run.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   // Piped: no progress line, only the closing one.
   EXPECT_EQ(r.out.find('\r'), std::string::npos);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_NE(r.out.find("done: 30 episodes"), std::string::npos);
-  Cli res = cli("resume " + quote(run.string()) + " --episodes 50", dir);
+  auto res = runCli({"resume", run.string(), "--episodes", "50"});
   ASSERT_EQ(res.code, 0) << res.err;
   EXPECT_EQ(test::returns(run).size(), 50u);
 }
@@ -117,17 +97,16 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
                           std::to_string(rows) + ".json")))
       << rows << " rows";
   // Resuming continues where it stopped.
-  Cli res = cli("resume " + quote(run.string()) + " --episodes " + std::to_string(rows + 10), dir);
+  auto res = runCli({"resume", run.string(), "--episodes", std::to_string(rows + 10)});
   EXPECT_EQ(res.code, 0) << res.err;
   EXPECT_EQ(static_cast<long>(test::returns(run).size()), rows + 10);
 }
 
 TEST(Cli, HelpAndVersion) {
-  const fs::path dir = test::freshDir("cli-help");
-  Cli h = cli("--help", dir);
+  auto h = runCli({"--help"});
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("usage:"), std::string::npos);
-  Cli v = cli("--version", dir);
+  auto v = runCli({"--version"});
   EXPECT_EQ(v.code, 0);
   EXPECT_EQ(v.out, "skygraph-run 0.1.0\n");
 }

@@ -77,19 +77,6 @@ class MazeViewTest : public QObject {
     QVERIFY(skygraph::app::viridis(0.8).lightness() > skygraph::app::viridis(0.2).lightness());
   }
 
-  void windFollowsEquationB1() {
-    const MazeSnapshot m;  // thesis values: rho 0.5 / 1.0, w 0.01 / 0.08
-    const auto none = skygraph::app::windAt(m, 0.3, -0.2);
-    QCOMPARE(none[0], 0.0);
-    QCOMPARE(none[1], 0.0);
-    const auto inner = skygraph::app::windAt(m, 0.0, -0.7);
-    QVERIFY(std::abs(inner[0]) < 1e-15);
-    QVERIFY(std::abs(inner[1] + 0.01) < 1e-15);
-    const auto outer = skygraph::app::windAt(m, 0.8, 0.8);
-    QVERIFY(std::abs(std::hypot(outer[0], outer[1]) - 0.08) < 1e-12);
-    QVERIFY(outer[0] > 0.0 && std::abs(outer[0] - outer[1]) < 1e-15);
-  }
-
   void pngExportIsNotBlank() {
     QTemporaryDir dir;
     MazeView view;

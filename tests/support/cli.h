@@ -1,0 +1,48 @@
+// Running the real skygraph-run binary from a test, as a user's shell would.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "tests/support/run_helpers.h"
+
+namespace skygraph::test {
+
+struct CliResult {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+inline CliResult runCli(const std::vector<std::string>& args) {
+  // ctest runs tests side by side: each gets its own folder for the output.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string("cli-") + info->test_suite_name() + "-" + info->name();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
+  const auto dir = freshDir(name);
+  std::string cmd = shellQuote(SKYGRAPH_RUN_BINARY);
+  for (const auto& a : args) cmd += " " + shellQuote(a);
+  cmd += " </dev/null >" + shellQuote((dir / "out").string()) + " 2>" +
+         shellQuote((dir / "err").string());
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = readText(dir / "out");
+  r.err = readText(dir / "err");
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+}  // namespace skygraph::test
