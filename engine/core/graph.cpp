@@ -109,18 +109,18 @@ bool Graph::disconnect(std::string_view from, std::string_view to) {
 void Graph::post(StructureChange change) {
   std::lock_guard lock(pending_mutex_);
   pending_.push_back(std::move(change));
+  has_pending_.store(true, std::memory_order_release);
 }
 
-bool Graph::hasPending() const {
-  std::lock_guard lock(pending_mutex_);
-  return !pending_.empty();
-}
+bool Graph::hasPending() const { return has_pending_.load(std::memory_order_acquire); }
 
 void Graph::applyPending() {
+  if (!hasPending()) return;
   std::vector<StructureChange> changes;
   {
     std::lock_guard lock(pending_mutex_);
     changes.swap(pending_);
+    has_pending_.store(false, std::memory_order_release);
   }
   for (const auto& c : changes) apply(c);
 }

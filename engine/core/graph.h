@@ -1,6 +1,7 @@
 // A running graph: module instances, their links, and the structure changes made while it runs.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -116,6 +117,8 @@ class Graph {
   std::vector<GraphListener*> listeners_;
   mutable std::mutex pending_mutex_;
   std::vector<StructureChange> pending_;
+  // Read at every control step: a flag, so that the common case takes no lock.
+  std::atomic<bool> has_pending_{false};
   long episode_ = 0;
   long step_ = 0;
   std::filesystem::path run_dir_;
