@@ -16,7 +16,8 @@ add_library(skygraph_app STATIC
 file(GLOB app_view_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/canvas/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/maze/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/maze/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp)
 target_sources(skygraph_app PRIVATE ${app_view_sources})
 # The engine's Signal::emit() is a method; Qt's `emit` keyword macro would erase it.
 target_compile_definitions(skygraph_app PUBLIC QCUSTOMPLOT_USE_LIBRARY QT_NO_EMIT)

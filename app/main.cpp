@@ -1,6 +1,7 @@
 // skygraph: the workbench. Draw a graph, run it, watch it learn.
 //   skygraph [GRAPH] [--run-episodes N] [--seed S] [--screenshot FILE.png]
-//            [--screenshot-plot FILE.png] [--screenshot-maze FILE.png] [--theme light|dark]
+//            [--screenshot-plot FILE.png] [--screenshot-maze FILE.png]
+//            [--screenshot-robot FILE.png] [--theme light|dark]
 // With --run-episodes, the graph runs N episodes flat out; the screenshots are taken when they
 // are done, and then the program exits (0 on success): the scripted mode for docs and tests.
 #include <QApplication>
@@ -10,6 +11,7 @@
 
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
+#include "app/robot/robot_view.h"
 #include "app/run/vector_state.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
@@ -31,12 +33,15 @@ int main(int argc, char** argv) {
   QCommandLineOption shot("screenshot", "Save a picture of the whole window.", "FILE.png");
   QCommandLineOption shot_plot("screenshot-plot", "Save the learning curve alone.", "FILE.png");
   QCommandLineOption shot_maze("screenshot-maze", "Save the maze view alone.", "FILE.png");
+  QCommandLineOption shot_robot("screenshot-robot",
+                                "Save the robot view's last frame (a graph with a robot only).",
+                                "FILE.png");
   QCommandLineOption theme("theme", "light or dark.", "NAME");
-  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, theme});
+  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme});
   cli.process(app);
 
   const bool scripted = cli.isSet(episodes) || cli.isSet(shot) || cli.isSet(shot_plot) ||
-                        cli.isSet(shot_maze);
+                        cli.isSet(shot_maze) || cli.isSet(shot_robot);
   skygraph::NodeRegistry registry;
   skygraph::registerAllNodes(registry);
   // A scripted run looks the same whatever the last interactive session left in the settings.
@@ -74,6 +79,14 @@ int main(int argc, char** argv) {
          [&](const QString& p) { return window.plot()->exportPng(p, 1200, 700); });
     save(cli.isSet(shot_maze), cli.value(shot_maze),
          [&](const QString& p) { return window.mazeView()->exportPng(p, 900); });
+    if (cli.isSet(shot_robot)) {
+      QString why;
+      if (!window.robotView()->exportSnapshot(cli.value(shot_robot), &why)) {
+        std::fprintf(stderr, "skygraph: --screenshot-robot %s: %s\n",
+                     qPrintable(cli.value(shot_robot)), qPrintable(why));
+        code = 3;
+      }
+    }
     QApplication::exit(code);
   };
   if (cli.isSet(episodes)) {

@@ -3,6 +3,10 @@ add_library(skygraph_nodes
   rl/tabular_q.cpp
   bf/ngnet.cpp
   bf/ngnet_node.cpp
+  bf/bf_file.cpp
+  bf/spring_damper.cpp
+  bf/em_ngnet.cpp
+  bf/dynamics_allocation_node.cpp
   fa/linear_q.cpp
   fa/wire_fitting.cpp
   fa/selection.cpp

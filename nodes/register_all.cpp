@@ -4,15 +4,19 @@
 #include "nodes/action/dcob_node.h"
 #include "nodes/action/grid_node.h"
 #include "nodes/action/radial_node.h"
+#include "nodes/bf/dynamics_allocation_node.h"
 #include "nodes/bf/ngnet_node.h"
 #include "nodes/fa/fa_nodes.h"
 #include "nodes/rl/q_lambda_node.h"
 #include "nodes/rl/tabular_q.h"
 #include "nodes/util/counter.h"
 #include "nodes/util/mtest.h"
+#include "nodes/util/random_actions.h"
 #include "nodes/util/repeater.h"
 #include "sims/chain_walk/chain_walk.h"
+#include "sims/humanoid/dof_node.h"
 #include "sims/humanoid/humanoid_node.h"
+#include "sims/humanoid/humanoid_task.h"
 #include "sims/maze2d/maze2d_node.h"
 
 namespace skygraph {
@@ -25,8 +29,12 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<TabularQ>();
   r.add<ChainWalk>();
   r.add<NGnetNode>();
+  r.add<DynamicsAllocationNode>();
   r.add<Maze2D>();
   r.add<HumanoidNode>();
+  r.add<HumanoidDoFNode>();
+  r.add<HumanoidTaskNode>();
+  r.add<RandomActions>();
   r.add<LinearQNode>();
   r.add<WireFittingNode>();
   r.add<QLambdaNode>();

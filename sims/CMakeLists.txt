@@ -10,6 +10,9 @@ add_library(skygraph_sims
   maze2d/maze2d_node.cpp
   humanoid/humanoid_model.cpp
   humanoid/humanoid_node.cpp
+  humanoid/dof_config.cpp
+  humanoid/dof_node.cpp
+  humanoid/humanoid_task.cpp
   render/gl_api.cpp
   render/renderer.cpp
   render/bitmap_font.cpp

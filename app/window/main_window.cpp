@@ -35,6 +35,8 @@
 #include "app/plots/probe_plot.h"
 #include "app/run/probes.h"
 #include "app/run/maze_sampler.h"
+#include "app/robot/robot_sampler.h"
+#include "app/robot/robot_view.h"
 #include "engine/run/atomic_file.h"
 
 namespace skygraph::app {
@@ -58,6 +60,7 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
     refreshProblems();
   });
   connect(doc_, &GraphDocument::reset, this, [this] {
+    robot_->clear();  // another graph: the last one's robot is not its
     refreshProblems();
     refreshComposites();
     view_->fitAll();
@@ -149,6 +152,15 @@ void MainWindow::buildDocks() {
   probes_ = std::make_shared<Probes>();
   maze_ = new MazeView(this);
   QDockWidget* maze_dock = dock(tr("Maze"), "maze", maze_, Qt::RightDockWidgetArea);
+  // The robot view shares the maze's place, as a tab; closed until a run's graph has a robot to
+  // draw, when it appears in front (see onRobotPresence()). View > Robot opens it at any time.
+  robot_ = new RobotView(this);
+  QDockWidget* robot_dock = dock(tr("Robot"), "robot", robot_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(maze_dock, robot_dock);
+  maze_dock->raise();
+  robot_dock->hide();
+  // Behind the maze's tab the view is off screen but not hidden: no live frames then.
+  connect(robot_dock, &QDockWidget::visibilityChanged, robot_, &RobotView::setSeen);
   resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
   resizeDocks({maze_dock}, {560}, Qt::Horizontal);
   resizeDocks({findChild<QDockWidget*>("palette")}, {230}, Qt::Horizontal);
@@ -198,6 +210,19 @@ void MainWindow::buildActions() {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export maze"), "maze.png", tr("PNG (*.png)"));
     if (!p.isEmpty()) maze_->exportPng(p, 900);
   });
+  QAction* robot_export = file->addAction(tr("Export robot snapshot..."), this, [this] {
+    if (const QString why = robot_->exportRefusal(); !why.isEmpty()) {
+      QMessageBox::information(this, tr("Export robot snapshot"), why);
+      return;
+    }
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export robot snapshot"), "robot.png",
+                                                   tr("PNG (*.png)"));
+    QString err;
+    if (!p.isEmpty() && !robot_->exportSnapshot(p, &err))
+      QMessageBox::warning(this, tr("Export robot snapshot"), err);
+  });
+  connect(file, &QMenu::aboutToShow, this,
+          [this, robot_export] { robot_export->setEnabled(robot_->exportRefusal().isEmpty()); });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -255,6 +280,9 @@ void MainWindow::buildActions() {
   viewm->addAction(tr("&Fit graph"), QKeySequence(Qt::Key_F), view_, [this] { view_->fitAll(); });
   viewm->addAction(tr("Zoom &in"), QKeySequence::ZoomIn, view_, [this] { view_->zoomIn(); });
   viewm->addAction(tr("Zoom &out"), QKeySequence::ZoomOut, view_, [this] { view_->zoomOut(); });
+  viewm->addSeparator();
+  viewm->addAction(findChild<QDockWidget*>("maze")->toggleViewAction());
+  viewm->addAction(findChild<QDockWidget*>("robot")->toggleViewAction());
   viewm->addSeparator();
   viewm->addAction(tr("&Light theme"), this, [this] { setTheme("light"); });
   viewm->addAction(tr("&Dark theme"), this, [this] { setTheme("dark"); });
@@ -539,10 +567,20 @@ void MainWindow::installSampler() {
   runner_->inspect([probes = probes_, labels](Graph& g) {
     for (const auto& l : labels) probes->add(g, l);
   });
-  runner_->setSampler([this, sampler, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
+  // The robot: drawn on the engine thread, throttled there, the picture sent over queued.
+  auto robot = std::make_shared<RobotSampler>(robot_->request());
+  connect(robot.get(), &RobotSampler::frameReady, robot_, &RobotView::setFrame, Qt::QueuedConnection);
+  connect(robot.get(), &RobotSampler::renderFailed, robot_, &RobotView::showRenderError,
+          Qt::QueuedConnection);
+  runner_->inspect([this](Graph& g) {
+    const bool present = RobotSampler::hasSceneSource(g);
+    QMetaObject::invokeMethod(this, [this, present] { onRobotPresence(present); }, Qt::QueuedConnection);
+  });
+  runner_->setSampler([this, sampler, robot, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
     if (auto snap = sampler->sample(g, loop, settled))
       QMetaObject::invokeMethod(maze_, [m = maze_, s = *snap] { m->setSnapshot(s); },
                                 Qt::QueuedConnection);
+    robot->sample(g, loop, settled);
     if (settled) return;
     auto values = probes->sample(g, loop);
     if (!values.empty())
@@ -554,6 +592,18 @@ void MainWindow::installSampler() {
         }
       }, Qt::QueuedConnection);
   });
+}
+
+void MainWindow::onRobotPresence(bool present) {
+  robot_->setRobotPresent(present);
+  auto* robot_dock = findChild<QDockWidget*>("robot");
+  if (present) {
+    robot_dock->show();
+    robot_dock->raise();
+  } else if (auto* maze_dock = findChild<QDockWidget*>("maze");
+             tabifiedDockWidgets(maze_dock).contains(robot_dock)) {
+    maze_dock->raise();  // the robot's placeholder need not hide the maze
+  }
 }
 
 bool MainWindow::runGoing() const {
@@ -599,6 +649,11 @@ void MainWindow::onEngineEvent(const QString& text) {
     problems_->addItem(tr("run warning: module '%1': %2")
                            .arg(QString::fromStdString(e.value("module", "")),
                                 QString::fromStdString(e.value("message", ""))));
+    return;
+  }
+  if (type == "note") {
+    status_->setText(tr("%1: %2").arg(QString::fromStdString(e.value("module", "")),
+                                      QString::fromStdString(e.value("message", ""))));
     return;
   }
   // Structure the engine changed itself (a learning strategy growing the graph) appears on the

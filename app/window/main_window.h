@@ -1,5 +1,5 @@
-// The workbench window: the canvas in the middle; palette, inspector, problems, learning curve
-// and maze view in docks; run controls in a toolbar; files, recent files, recovery and themes.
+// The workbench window: the canvas in the middle; palette, inspector, problems, learning curve,
+// maze and robot views in docks; run controls in a toolbar; files, recent files, recovery and themes.
 #pragma once
 
 #include <QMainWindow>
@@ -25,6 +25,7 @@ class Palette;
 class Inspector;
 class LearningCurvePlot;
 class MazeView;
+class RobotView;
 class ProbePlot;
 class Probes;
 
@@ -45,6 +46,7 @@ class MainWindow : public QMainWindow {
   GraphView* view() const { return view_; }
   LearningCurvePlot* plot() const { return plot_; }
   MazeView* mazeView() const { return maze_; }
+  RobotView* robotView() const { return robot_; }
   ProbePlot* probePlot() const { return probe_plot_; }
   // Plots the numeric out-ports of node `id` (all of them when `port` is empty) while runs go.
   int probe(const QString& id, const QString& port = QString());
@@ -87,6 +89,8 @@ class MainWindow : public QMainWindow {
   void onEpisode(long episode, double ret, long steps, long actions, double sim, double wall);
   void onRunState(RunController::State s);
   void installSampler();
+  // The run's graph has (or has not) a module that draws a scene: the Robot dock comes forward.
+  void onRobotPresence(bool present);
   void onEngineEvent(const QString& json);
   void forwardEdits();
   void refreshComposites();
@@ -103,6 +107,7 @@ class MainWindow : public QMainWindow {
   QListWidget* problems_ = nullptr;
   LearningCurvePlot* plot_ = nullptr;
   MazeView* maze_ = nullptr;
+  RobotView* robot_ = nullptr;
   ProbePlot* probe_plot_ = nullptr;
   std::shared_ptr<Probes> probes_;
   std::vector<std::string> probe_labels_;  // what the user probed, for this run and the next

@@ -205,6 +205,10 @@ void Graph::publishWarning(const Module& m, const std::string& message) {
   publish({{"type", "warning"}, {"module", m.id()}, {"message", message}});
 }
 
+void Graph::publishNote(const Module& m, const std::string& message) {
+  publish({{"type", "note"}, {"module", m.id()}, {"message", message}});
+}
+
 void Graph::resetAll() {
   // Depth-first over data links, sources first; a cycle of pulls falls back to file order.
   std::vector<int> state(modules_.size(), 0);  // 0 new, 1 in progress, 2 done
@@ -253,7 +257,10 @@ Json Graph::structure() const {
   for (const auto& m : modules_) {
     Json params = Json::object();
     for (ParamBase* p : m->params()) params[p->name()] = p->value();
-    nodes.push_back({{"id", m->id()}, {"type", m->typeName()}, {"params", std::move(params)}});
+    Json node = {{"id", m->id()}, {"type", m->typeName()}, {"params", std::move(params)}};
+    if (!m->inputDirectory().empty())
+      node["input_dir"] = std::filesystem::absolute(m->inputDirectory()).lexically_normal().string();
+    nodes.push_back(std::move(node));
   }
   Json links = Json::array();
   for (const Link& l : links_) links.push_back({{"from", l.from->label()}, {"to", l.to->label()}});

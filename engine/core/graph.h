@@ -86,6 +86,7 @@ class Graph {
   void removeListener(GraphListener* l);
   void publish(Json event);
   void publishWarning(const Module& m, const std::string& message);
+  void publishNote(const Module& m, const std::string& message);
 
   // Where the run loop stands, stamped on published events.
   void setClock(long episode, long step) {

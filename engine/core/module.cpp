@@ -21,6 +21,10 @@ void Module::warn(const std::string& message) {
   if (graph_) graph_->publishWarning(*this, message);
 }
 
+void Module::note(const std::string& message) {
+  if (graph_) graph_->publishNote(*this, message);
+}
+
 void Module::fail(const std::string& message) { throw RunFailure(id_, message); }
 
 }  // namespace skygraph

@@ -5,6 +5,7 @@
 // the start of a run -> event handlers run -> saveState()/loadState() around checkpoints.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,12 +51,24 @@ class Module {
   Rng& rng() { return rng_; }
   const Rng& rng() const { return rng_; }
 
+  // Where relative input files named by parameters (a BF file, say) are found: the directory
+  // of the graph or library file that declared the node. Set before configure().
+  void setInputDirectory(std::filesystem::path dir) { input_dir_ = std::move(dir); }
+  const std::filesystem::path& inputDirectory() const { return input_dir_; }
+
  protected:
   // A warning goes to events.jsonl and the app; it does not stop the run.
   void warn(const std::string& message);
+  // A note (what a module did, such as a file it wrote) goes to events.jsonl and the app.
+  void note(const std::string& message);
   // Stops the run (exit code 3) with a message naming this module and the episode.
   [[noreturn]] void fail(const std::string& message);
   Graph* graph() const { return graph_; }
+  // `name` as given when absolute, else inside inputDirectory().
+  std::filesystem::path inputPath(const std::string& name) const {
+    const std::filesystem::path p(name);
+    return p.is_absolute() || input_dir_.empty() ? p : input_dir_ / p;
+  }
 
  private:
   friend class ParamBase;
@@ -71,6 +84,7 @@ class Module {
   std::vector<ParamBase*> params_;
   Rng rng_;
   Graph* graph_ = nullptr;
+  std::filesystem::path input_dir_;
 };
 
 }  // namespace skygraph

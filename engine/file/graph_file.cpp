@@ -461,6 +461,7 @@ class Loader {
       return;
     }
     std::unique_ptr<Module> m = registry_.create(type);
+    m->setInputDirectory(f.dir);
     const std::string who = "node '" + full_id + "' (" + type + ")";
     bool params_ok = true;
     for (const auto& [name, raw] : node_params.items()) {

@@ -91,6 +91,7 @@ std::unique_ptr<Graph> graphFromStructure(const Json& s, const NodeRegistry& reg
         return nullptr;
       }
     }
+    if (n.contains("input_dir")) m->setInputDirectory(n.at("input_dir").get<std::string>());
     if (auto problems = m->configure(); !problems.empty()) {
       error = "node '" + add.id + "': " + problems.front().message;
       return nullptr;
@@ -356,7 +357,14 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
   s.csv.write("episode,return,steps,actions,sim_time,wall_time");
   s.attachEventLog();
   s.graph->setRunDirectory(s.dir);
-  s.graph->resetAll();
+  try {
+    s.graph->resetAll();
+  } catch (const RunFailure& f) {
+    // A module that refuses its inputs (a BF file of another dimension, say) stops the run
+    // before the first episode, as a bad input.
+    err << "error: module '" << f.moduleId() << "': " << f.what() << "\n";
+    return kExitBadInput;
+  }
   s.events.write(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}}).dump());
   return s.execute(out, err);
 }

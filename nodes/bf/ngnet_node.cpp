@@ -3,6 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/core/graph.h"
+#include "nodes/bf/bf_file.h"
+#include "nodes/bf/spring_damper.h"
+
 namespace skygraph {
 
 bf::GridSpec NGnetNode::spec() const {
@@ -17,11 +21,27 @@ bf::GridSpec NGnetNode::spec() const {
 
 std::vector<ConfigProblem> NGnetNode::configure() {
   std::vector<ConfigProblem> problems;
+  from_file_.clear();
+  if (allocation() == "file") {
+    if (bf_file().empty()) return {{"bf_file", "allocation \"file\" needs the BF file's name"}};
+    std::string error;
+    if (!bf::readBfFile(inputPath(bf_file()), from_file_, error)) return {{"bf_file", error}};
+    size_ = static_cast<int>(from_file_.size());
+    return {};
+  }
   const Eigen::Index d = min().size();
   if (d == 0) problems.push_back({"min", "needs one value per state dimension"});
   if (max().size() != d)
     problems.push_back({"max", "has " + std::to_string(max().size()) + " values, min has " +
                                    std::to_string(d)});
+  if (allocation() == "spring_damper") {
+    if (count() < 1) problems.push_back({"count", "the spring-damper allocation needs K >= 1 BFs"});
+    for (Eigen::Index i = 0; i < std::min(d, max().size()); ++i)
+      if (!(min()[i] <= max()[i]))
+        problems.push_back({"max", "is below min in dimension " + std::to_string(i)});
+    size_ = count();
+    return problems;
+  }
   if (counts().size() != d)
     problems.push_back({"counts", "has " + std::to_string(counts().size()) + " values, min has " +
                                       std::to_string(d)});
@@ -51,15 +71,52 @@ std::vector<ConfigProblem> NGnetNode::configure() {
   return {};
 }
 
-void NGnetNode::reset() {
+std::vector<bf::Gaussian> NGnetNode::allocate() {
+  if (allocation() == "file") return from_file_;
+  if (allocation() == "spring_damper") {
+    bf::SpringDamperSpec sd;
+    sd.count = count();
+    sd.min = min();
+    sd.max = max();
+    try {
+      const bf::SpringDamperResult r = bf::springDamperAllocation(sd, [this] { return rng().uniform(); });
+      if (!r.converged)
+        warn("the spring-damper allocation stopped after " + std::to_string(r.iterations) +
+             " iterations before it settled");
+      return bf::springDamperGaussians(r, sigma_factor());
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+  }
   bf::GridNoise noise{noise_center(), noise_inverse_variance(), noise_inverse_covariance()};
   const bool noisy = noise.center > 0 || noise.inverse_variance > 0 || noise.inverse_covariance > 0;
   std::vector<bf::Gaussian> g = noisy ? bf::gridAllocation(spec(), noise, [this] { return rng().uniform(); })
                                       : bf::gridAllocation(spec());
   if (auto errors = bf::validate(g); !errors.empty()) fail("after noise: " + errors.front());
-  net_ = std::make_unique<bf::NGnet>(std::move(g));
+  return g;
+}
+
+void NGnetNode::reset() {
+  net_ = std::make_unique<bf::NGnet>(allocate());
   size_ = static_cast<int>(net_->size());
   last_x_.resize(0);
+  // A BF set for one state space must not be fed another: refuse before the first episode.
+  if (state.linked() && state.get().size() != net_->dimension()) {
+    const std::string source = allocation() == "file" ? "parameter 'bf_file': the BFs of '" +
+                                                            bf_file() + "' have"
+                                                      : "the BFs have";
+    fail(source + " dimension " + std::to_string(net_->dimension()) + ", but `state` has " +
+         std::to_string(state.get().size()) + " values");
+  }
+  if (!save_bfs().empty()) {
+    std::string why;
+    const auto path = graph() ? graph()->outputPath(save_bfs(), why) : std::nullopt;
+    if (!path) {
+      warn("parameter 'save_bfs': the BFs are not saved: " + (graph() ? why : "no run directory"));
+    } else if (const std::string e = bf::writeBfFile(*path, net_->bfs(), allocation()); !e.empty()) {
+      warn("parameter 'save_bfs': " + e);
+    }
+  }
 }
 
 const bf::NGnet& NGnetNode::network() {

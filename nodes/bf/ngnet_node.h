@@ -21,9 +21,25 @@ class NGnetNode final : public Module {
             "from `min` to `max` with `counts` points per dimension, their covariance from the "
             "spacing (or Sigma^-1 = diag(inverse_variance)), optionally jittered by uniform noise "
             "drawn from the node's random stream. Defaults: Maze2D's 8x8 set over [-1.1,1.1]^2 "
-            "with SkyAI's noise."};
+            "with SkyAI's noise. allocation \"spring_damper\" spreads `count` BFs over the box "
+            "from `min` to `max` instead (appendix A, algorithm 6); \"file\" reads a BF file "
+            "(`bf_file`) that an earlier run saved with `save_bfs`."};
   }
 
+  Param<std::string> allocation{this, "allocation", "grid",
+                                "\"grid\" (section 2.3.1), \"spring_damper\" (section 2.3.2) or "
+                                "\"file\" (BFs saved by an earlier allocation).",
+                                {.choices = {"grid", "spring_damper", "file"}}};
+  Param<int> count{this, "count", 0, "K, the number of BFs of the spring-damper allocation.",
+                   {.min = 0}};
+  Param<double> sigma_factor{this, "sigma_factor", 0.6,
+                             "F_Sigma of eq. A.2: Sigma = (F_Sigma r)^2 I.", {.min = 1e-9}};
+  Param<std::string> bf_file{this, "bf_file", "",
+                             "With allocation \"file\": the BF file, relative to the graph "
+                             "file's folder."};
+  Param<std::string> save_bfs{this, "save_bfs", "",
+                              "If set, the allocated BFs are written to this file in the run "
+                              "directory, for `bf_file` of a later run."};
   Param<Eigen::VectorXd> min{this, "min", Eigen::Vector2d(-1.1, -1.1), "Grid start per dimension."};
   Param<Eigen::VectorXd> max{this, "max", Eigen::Vector2d(1.1, 1.1), "Grid end per dimension."};
   Param<Eigen::VectorXd> counts{this, "counts", Eigen::Vector2d(8, 8),
@@ -60,7 +76,9 @@ class NGnetNode final : public Module {
   const Eigen::VectorXd& computeFeatures();
   const bf::NGnet& network();
   bf::GridSpec spec() const;
+  std::vector<bf::Gaussian> allocate();
 
+  std::vector<bf::Gaussian> from_file_;  // allocation "file": read once, in configure()
   std::unique_ptr<bf::NGnet> net_;
   int size_ = 0;
   // phi is recomputed only when the state changed since the last pull.

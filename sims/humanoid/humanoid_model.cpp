@@ -165,7 +165,9 @@ HumanoidModel::HumanoidModel(const HumanoidOptions& options) : options_(options)
 
 HumanoidModel::~HumanoidModel() {
   dJointGroupDestroy(contacts_);
-  dSpaceDestroy(space_);
+  // The geoms belong to no space, so nothing else destroys them.
+  for (dGeomID g : geoms_) dGeomDestroy(g);
+  dGeomDestroy(ground_);
   dWorldDestroy(world_);
 }
 
@@ -174,9 +176,11 @@ void HumanoidModel::build() {
   dWorldSetGravity(world_, 0, 0, -kGravity);
   dWorldSetCFM(world_, kWorldCfm);
   dWorldSetQuickStepNumIterations(world_, options_.quick_step_iterations);
-  space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
-  ground_ = dCreatePlane(space_, 0, 0, 1, 0);
+  // No collision space: the candidate pairs are fixed (see collideAll), so the geoms live
+  // outside any space and step() tests those pairs directly.
+  ground_ = dCreatePlane(nullptr, 0, 0, 1, 0);
+  contact_buffer_.resize(kMaxContacts);
 
   const auto links = linkSpecs();
   for (int i = 0; i < kLinkCount; ++i) {
@@ -189,15 +193,15 @@ void HumanoidModel::build() {
     switch (l.kind) {
       case Shape::Kind::box:
         dMassSetBoxTotal(&m, mass, l.size.x(), l.size.y(), l.size.z());
-        g = dCreateBox(space_, l.size.x(), l.size.y(), l.size.z());
+        g = dCreateBox(nullptr, l.size.x(), l.size.y(), l.size.z());
         break;
       case Shape::Kind::sphere:
         dMassSetSphereTotal(&m, mass, l.size.x());
-        g = dCreateSphere(space_, l.size.x());
+        g = dCreateSphere(nullptr, l.size.x());
         break;
       case Shape::Kind::capsule:
         dMassSetCapsuleTotal(&m, mass, l.capsule_axis == Axis::y ? 2 : 3, l.size.x(), l.size.y());
-        g = dCreateCapsule(space_, l.size.x(), l.size.y());
+        g = dCreateCapsule(nullptr, l.size.x(), l.size.y());
         break;
     }
     dBodySetMass(b, &m);
@@ -232,11 +236,30 @@ void HumanoidModel::build() {
     dJointSetHingeParam(h, dParamFudgeFactor, kStopFudge);
     joints_[j] = h;
   }
+
+  // Every link pair except those joined by a hinge may touch (arms against legs or body, the
+  // ankles and feet of the two legs against each other); every link may touch the ground. The
+  // order is the one in which ODE's simple space used to visit them (the ground, then the links
+  // in creation order), so that the contact joints, and with them the solver's results, are
+  // exactly those of the space.
+  auto jointed = [&joints](int a, int b) {
+    for (const JointSpec& s : joints)
+      if ((s.parent == a && s.child == b) || (s.parent == b && s.child == a)) return true;
+    return false;
+  };
+  pairs_.clear();
+  for (int b = 0; b < kLinkCount; ++b) pairs_.push_back({-1, b});
+  for (int a = 0; a < kLinkCount; ++a)
+    for (int b = a + 1; b < kLinkCount; ++b)
+      if (!jointed(a, b)) pairs_.push_back({a, b});
 }
 
 void HumanoidModel::reset() { reset(Eigen::Isometry3d::Identity()); }
 
 void HumanoidModel::reset(const Eigen::Isometry3d& placement) {
+  // The quick stepper shuffles its constraints with ODE's one global random stream; seeding it
+  // here makes each episode a function of its commands alone, so a resumed run repeats exactly.
+  dRandSetSeed(1);
   dMatrix3 r;
   toOde(placement.linear(), r);
   for (int i = 0; i < kLinkCount; ++i) {
@@ -289,23 +312,38 @@ void HumanoidModel::applyJointTorques() {
   }
 }
 
-void HumanoidModel::nearCallback(void* data, dGeomID a, dGeomID b) {
-  static_cast<HumanoidModel*>(data)->collide(a, b);
+void HumanoidModel::collideAll() {
+  // Axis-aligned boxes of all links, recomputed by ODE only for geoms that moved.
+  std::array<std::array<dReal, 6>, kLinkCount> box;
+  for (int i = 0; i < kLinkCount; ++i) dGeomGetAABB(geoms_[i], box[i].data());
+  for (const CollisionPair& p : pairs_) {
+    const std::array<dReal, 6>& b = box[p.b];
+    if (p.a < 0) {
+      // The ground is the plane z = 0: a link whose box is clearly above it has no contact
+      // (the margin leaves the exact decision near z = 0 to ODE's collider).
+      if (b[4] > 1e-9) continue;
+      collide(ground_, geoms_[p.b]);
+      continue;
+    }
+    const std::array<dReal, 6>& a = box[p.a];
+    if (a[0] > b[1] || a[1] < b[0] || a[2] > b[3] || a[3] < b[2] || a[4] > b[5] || a[5] < b[4])
+      continue;
+    collide(geoms_[p.a], geoms_[p.b]);
+  }
 }
 
 void HumanoidModel::collide(dGeomID a, dGeomID b) {
-  dBodyID ba = dGeomGetBody(a);
-  dBodyID bb = dGeomGetBody(b);
-  if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
-  std::array<dContact, kMaxContacts> c{};
+  dContact* c = contact_buffer_.data();
   const int n = dCollide(a, b, kMaxContacts, &c[0].geom, sizeof(dContact));
   if (n <= 0) return;
-  if (a == ground_ || b == ground_) {
-    dGeomID other = a == ground_ ? b : a;
-    if (other == geoms_[kBodyLink]) body_contact_ = true;
-    if (other == geoms_[kHeadLink]) head_contact_ = true;
+  if (a == ground_) {
+    if (b == geoms_[kBodyLink]) body_contact_ = true;
+    if (b == geoms_[kHeadLink]) head_contact_ = true;
   }
+  dBodyID ba = dGeomGetBody(a);
+  dBodyID bb = dGeomGetBody(b);
   for (int i = 0; i < n; ++i) {
+    c[i].surface = {};
     c[i].surface.mode = dContactBounce | dContactSoftCFM;
     c[i].surface.mu = dInfinity;
     c[i].surface.bounce = kBounce;
@@ -336,7 +374,7 @@ void HumanoidModel::step(double dt_total) {
   const long n = std::max(1L, std::lround(dt_total / options_.time_step));
   for (long k = 0; k < n; ++k) {
     applyJointTorques();
-    dSpaceCollide(space_, this, &HumanoidModel::nearCallback);
+    collideAll();
     if (options_.quick_step)
       dWorldQuickStep(world_, options_.time_step);
     else

@@ -8,11 +8,11 @@
 
 // Forward declarations of ODE's opaque handles keep <ode/ode.h> out of every includer.
 struct dxWorld;
-struct dxSpace;
 struct dxBody;
 struct dxGeom;
 struct dxJoint;
 struct dxJointGroup;
+struct dContact;
 
 namespace skygraph::humanoid {
 
@@ -91,7 +91,13 @@ class HumanoidModel {
   std::vector<Shape> shapes() const;
 
  private:
-  static void nearCallback(void* data, dxGeom* a, dxGeom* b);
+  // A pair of geoms that may touch: link against link (never two links joined by a hinge,
+  // whose shapes overlap at the joint by design), or the ground (a < 0) against a link.
+  struct CollisionPair {
+    int a;
+    int b;
+  };
+  void collideAll();
   void collide(dxGeom* a, dxGeom* b);
   void build();
   void applyJointTorques();
@@ -99,13 +105,15 @@ class HumanoidModel {
 
   HumanoidOptions options_;
   dxWorld* world_ = nullptr;
-  dxSpace* space_ = nullptr;
   dxGeom* ground_ = nullptr;
   dxJointGroup* contacts_ = nullptr;
   std::array<dxBody*, kLinkCount> bodies_{};
   std::array<dxGeom*, kLinkCount> geoms_{};
   std::array<dxJoint*, kJointCount> joints_{};
   std::array<Eigen::Vector3d, kLinkCount> standing_position_{};
+  std::vector<CollisionPair> pairs_;
+  // Scratch for dCollide, reused every step (a dContact is ~200 bytes).
+  std::vector<dContact> contact_buffer_;
 
   Eigen::VectorXd targets_ = Eigen::VectorXd::Zero(kJointCount);
   Eigen::VectorXd torques_ = Eigen::VectorXd::Zero(kJointCount);

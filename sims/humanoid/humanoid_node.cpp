@@ -1,5 +1,8 @@
 #include "sims/humanoid/humanoid_node.h"
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace skygraph {
@@ -8,6 +11,7 @@ void HumanoidNode::reset() {
   humanoid::HumanoidOptions o;
   o.quick_step_iterations = solver_iterations();
   model_ = std::make_unique<humanoid::HumanoidModel>(o);
+  placeAtStart();
   publish();
 }
 
@@ -37,8 +41,34 @@ void HumanoidNode::publish() {
   head_contact_ = model_->headContact();
 }
 
-void HumanoidNode::onEpisodeStart(const EpisodeInfo&) {
+// Lying face down: the standing pose turned by +90 degrees about y (the front, +x, faces the
+// ground and the head points along +x, the crawling direction), its lowest point 1 mm above the
+// ground so it settles without a drop.
+void HumanoidNode::placeAtStart() {
   model_->reset();
+  if (start_pose() != "lying") return;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const humanoid::Shape& s : model_->shapes()) {
+    const Eigen::Matrix3d Rs = R * s.rotation;
+    const Eigen::Vector3d c = R * s.position;
+    double down = 0;  // how far the shape reaches below its center
+    if (s.kind == humanoid::Shape::Kind::box)
+      down = 0.5 * (Rs.row(2).cwiseAbs().dot(s.size));
+    else if (s.kind == humanoid::Shape::Kind::capsule)
+      down = s.size[0] + 0.5 * s.size[1] * std::abs(Rs(2, 2));
+    else
+      down = s.size[0];
+    lowest = std::min(lowest, c.z() - down);
+  }
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  placement.linear() = R;
+  placement.translation() = Eigen::Vector3d(0, 0, 0.001 - lowest);
+  model_->reset(placement);
+}
+
+void HumanoidNode::onEpisodeStart(const EpisodeInfo&) {
+  placeAtStart();
   ended_ = false;
   publish();
 }

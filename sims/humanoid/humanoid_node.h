@@ -28,6 +28,10 @@ class HumanoidNode final : public Module, public render::SceneSource {
                                   "\"target\": joint angles for the embedded PD loop; \"torque\": "
                                   "joint torques, clipped at the limit.",
                                   {.choices = {"target", "torque"}}};
+  Param<std::string> start_pose{this, "start_pose", "standing",
+                                "\"standing\" (crawling, turning) or \"lying\" face down, as the "
+                                "4-DoF crawling task begins (section 4.5.2).",
+                                {.choices = {"standing", "lying"}}};
   Param<int> solver_iterations{this, "solver_iterations", 20,
                                "Iterations of ODE's quick stepper per 0.2 ms step.", {.min = 1}};
 
@@ -53,6 +57,7 @@ class HumanoidNode final : public Module, public render::SceneSource {
   void onEpisodeStart(const EpisodeInfo&);
   void onControlStep(const StepInfo& step);
   void publish();
+  void placeAtStart();
 
   std::unique_ptr<humanoid::HumanoidModel> model_;
   Eigen::VectorXd state_ = Eigen::VectorXd::Zero(humanoid::kStateDim);

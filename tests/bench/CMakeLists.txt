@@ -16,3 +16,7 @@ if(SKYGRAPH_BUILD_APP)
   target_link_libraries(bench_canvas PRIVATE skygraph_app Qt6::Test)
   target_compile_definitions(bench_canvas PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+add_executable(bench_humanoid bench_humanoid.cpp)
+target_link_libraries(bench_humanoid PRIVATE skygraph_nodes)
+target_compile_definitions(bench_humanoid PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

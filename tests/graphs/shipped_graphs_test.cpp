@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 std::vector<fs::path> shippedGraphs() {
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(test::sourceDir() / "graphs"))
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "lib")
+    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "lib" &&
+        e.path().parent_path().filename() != "bfs")
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
@@ -32,6 +33,12 @@ TEST_P(ShippedGraph, ResumedRunEqualsUninterruptedRun) {
   const fs::path parts = test::freshDir("shipped-parts-" + name);
   RunOptions o;
   o.graph_file = GetParam();
+  // The humanoid's 20 s episodes are cut to 1 s here: this test is about resuming, and the
+  // forty humanoid graphs would otherwise take minutes.
+  const Json g = Json::parse(test::readText(GetParam()));
+  if (GetParam().string().find("humanoid") != std::string::npos && g.contains("params") &&
+      g["params"].contains("max_time"))
+    o.sets = {{"max_time", "1"}};
   o.episodes = 6;
   o.out_dir = whole;
   auto a = test::runGraph(o);

@@ -1,0 +1,249 @@
+#!/usr/bin/env python3
+"""Writes the HumanoidML graphs of thesis section 4.5.2 (crawl/, turn/, collect/).
+
+The graphs share one environment (Humanoid, HumanoidDoF, HumanoidTask) and differ in the DoF
+configuration, the BF allocation and the action space, so they are generated from one table
+rather than edited by hand forty times. Run it from anywhere: python3 graphs/humanoid/generate_graphs.py
+"""
+import json
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PI = math.pi
+
+# Reduced-joint ranges (radians): the intersection of the coupled joints' ranges in
+# ../shared/data/humanoid01.md (mirrored roll joints enter with their sign).
+ARM_PITCH = [-0.5 * PI, 0.99 * PI]
+ELBOW = [-0.5 * PI, 0.5 * PI]
+HIP = [-0.5 * PI, 0.5 * PI]
+KNEE = [-0.78 * PI, PI / 18]
+ANKLE = [-PI, PI]
+HIP_ROLL = [-0.5 * PI, PI / 9]
+SHOULDER_ROLL = [-0.99 * PI, PI / 12]
+RANGES = {
+    3: [ELBOW, HIP, KNEE],  # {1,3,4,6} limited by the elbows; {9,10,14,15} by the knees
+    4: [ELBOW, ELBOW, [-0.5 * PI, PI / 18], [-0.5 * PI, PI / 18]],
+    5: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE],
+    6: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL],
+    7: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL, SHOULDER_ROLL],
+}
+
+# name -> (DoF, BF allocation)
+CONDITIONS = {
+    "3dof_grid": (3, ("grid", [5, 5, 5])),
+    "4dof_grid": (4, ("grid", [4, 4, 4, 4])),
+    "5dof_dyn": (5, ("file", "../bfs/5dof_dyn.json")),
+    "5dof_grid": (5, ("grid", [3, 3, 3, 3, 3])),
+    "5dof_sprdmp": (5, ("spring_damper", 300)),
+    "6dof_sprdmp": (6, ("spring_damper", 300)),
+    "7dof_sprdmp": (7, ("spring_damper", 600)),
+}
+# Table 4.1: Grid5 and WF5 only where the thesis ran them.
+GRID5 = {"3dof_grid", "4dof_grid", "5dof_dyn"}
+
+METHODS = {
+    "dcob": "DCOB on LFA-NGnet",
+    "wf_dcob": "WF-DCOB with wire-fitting",
+    "grid3": "the grid action set Grid3 on LFA-NGnet",
+    "wf3": "wire-fitting initialized on Grid3 (WF3)",
+    "grid5": "the grid action set Grid5 on LFA-NGnet",
+    "wf5": "wire-fitting initialized on Grid5 (WF5)",
+}
+
+TASK_TEXT = {
+    "crawling": "crawl forward along x (eqs. 2.16-2.18: 50 dc_0x minus the step cost and 4 per "
+                "fall; the episode ends after 20 s or once the return drops below -40)",
+    "crawling_4dof": "crawl forward from lying face down (the 4-DoF variant, eqs. 4.31-4.34: "
+                     "movement along the body axis, a penalty on turning, 4 per fall)",
+    "turning": "turn about the z axis (eqs. 2.19-2.21: 2.5 omega_z minus the step cost, the "
+               "x-y movement and 4 per body fall or 0.1 per head touch)",
+}
+
+# Section 4.5.2's state for BFs over global state and joints: eq. 6.20 (5-DoF-Dyn), where q_ND
+# and dq_ND sit at offsets 5 and 11 + N_D.
+def selection(n_d, at):
+    dim = 11 + 2 * n_d
+    return [[1.0 if c == at + r else 0.0 for c in range(dim)] for r in range(n_d)]
+
+
+def graph(cond, method, task):
+    n_d, (alloc, spec) = CONDITIONS[cond]
+    over_state = alloc == "file"  # 5-DoF-Dyn's BFs live in eq. 6.20's state
+    bf_in = "dof.state" if over_state else "dof.joint_angles"
+    lo = [r[0] for r in RANGES[n_d]]
+    hi = [r[1] for r in RANGES[n_d]]
+    bf = {"id": "bf", "type": "NGnet", "params": {"noise_center": 0, "noise_inverse_variance": 0,
+                                                  "noise_inverse_covariance": 0}}
+    if alloc == "grid":
+        bf["params"].update({"allocation": "grid", "min": lo, "max": hi, "counts": spec,
+                             "inverse_variance": []})
+    elif alloc == "spring_damper":
+        bf["params"].update({"allocation": "spring_damper", "min": lo, "max": hi, "count": spec,
+                             "save_bfs": "bfs.json"})
+    else:
+        bf["params"].update({"allocation": "file", "bf_file": spec})
+    lying = task == "crawling_4dof"
+    f_abbrev = 0.5 if n_d == 4 else 1.0
+    cp = {"cp": selection(n_d, 5)} if over_state else {}
+    continuous = method in ("wf_dcob", "wf3", "wf5")
+    if method == "dcob":
+        act = {"id": "act", "type": "DCOB", "params": {"interval_factors": [0.075, 0.1, 0.2],
+               "f_abbrev": f_abbrev, "controller": "target", **cp}}
+    elif method == "wf_dcob":
+        act = {"id": "act", "type": "WFDCOB", "params": {
+            "interval_ranges": [[0.05, 0.1], [0.1, 0.2], [0.2, 0.3]], "f_abbrev": f_abbrev,
+            "controller": "target", **cp}}
+    else:
+        n_grid = 3 if method in ("grid3", "wf3") else 5
+        act = {"id": "act", "type": "GridWires" if continuous else "GridActions",
+               "params": {"n_grid": n_grid, "duration": 0.1, "controller": "target", **cp}}
+    q = {"id": "q", "type": "WireFitting" if continuous else "LinearQ"}
+    nodes = [
+        {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005}},
+        {"id": "robot", "type": "Humanoid", "params": {"start_pose": "lying" if lying else "standing"}},
+        {"id": "dof", "type": "HumanoidDoF", "params": {"dof": n_d}},
+        {"id": "task", "type": "HumanoidTask", "params": {"task": task, "max_time": "$max_time"}},
+        bf, act, q,
+        {"id": "learner", "type": "QLambda", "params": {
+            "gamma": 0.9, "lambda": 0.9, "alpha0": "$alpha0", "alpha_decay": 0.002,
+            "tau0": "$tau0", "tau_decay": 0.004}},
+    ]
+    L = [
+        ("loop.episode_start", "robot.episode_start"),
+        ("loop.episode_start", "task.episode_start"),
+        ("loop.episode_start", "learner.episode_start"),
+        ("loop.control_step", "act.control_step"),
+        ("loop.control_step", "robot.control_step"),
+        ("loop.control_step", "task.control_step"),
+        ("robot.state", "dof.whole_state"),
+        ("act.command", "dof.command"),
+        ("dof.whole_command", "robot.command"),
+        (bf_in, "bf.state"),
+        (bf_in if method in ("dcob", "wf_dcob") else bf_in, "act.state"),
+        ("bf.features", "learner.features"),
+        ("bf.size", "q.feature_count"),
+        ("q.avf", "learner.avf"),
+    ]
+    if method in ("dcob", "wf_dcob"):
+        L += [("bf.features", "act.features"), ("bf.bfs", "act.bfs")]
+    if continuous:
+        L += [("act.wires", "q.wires"), ("learner.continuous_action", "act.execute")]
+    else:
+        L += [("act.size", "q.action_count"), ("learner.action", "act.execute")]
+    L += [
+        ("learner.action", "loop.action"),
+        ("act.action_end", "learner.action_end"),
+        ("act.action_end", "task.action_end"),
+        ("robot.state", "task.state"),
+        ("act.command", "task.command"),
+        ("robot.body_contact", "task.body_contact"),
+        ("robot.head_contact", "task.head_contact"),
+        ("task.reward", "learner.reward"),
+        ("task.reward", "loop.reward"),
+        ("robot.end", "task.sim_end"),
+        ("robot.end", "loop.end_episode"),
+        ("task.end", "loop.end_episode"),
+        ("loop.episode_end", "learner.episode_end"),
+    ]
+    alloc_text = {"grid": f"BFs on a {'x'.join(map(str, spec)) if alloc == 'grid' else ''} grid "
+                          "over the reduced joint angles",
+                  "spring_damper": f"{spec} BFs spread by the spring-damper allocation (appendix "
+                                   "A) over the reduced joint angles, saved to bfs.json in the run "
+                                   "directory",
+                  "file": "202 BFs of the dynamics-based allocation over eq. 6.20's state, read "
+                          "from graphs/humanoid/bfs/5dof_dyn.json (made by "
+                          "graphs/humanoid/collect/5dof_random.json)"}[alloc]
+    label = cond.replace("dof", "-DoF").replace("_grid", "-Grid").replace("_dyn", "-Dyn") \
+                .replace("_sprdmp", "-SprDmp")
+    task_name = {"crawling": "crawling", "crawling_4dof": "crawling", "turning": "turning"}[task]
+    desc = (f"HumanoidML-{task_name} with {label} and {METHODS[method]} (thesis section 4.5.2, "
+            f"table 4.1). The 17-joint humanoid learns to {TASK_TEXT[task]}. {n_d}-DoF "
+            f"configuration of section 2.4.2, {alloc_text}. Peng's Q(lambda), gamma = lambda = "
+            "0.9, alpha = 0.3 exp(-0.002 N_eps), Boltzmann tau = 5 exp(-0.004 N_eps). Actions "
+            "end in target joint angles for the robot's own PD servos (5 ms control cycle).")
+    return {
+        "skygraph": 1,
+        "name": f"HumanoidML-{task_name}, {label}, {method.upper().replace('_', '-')}",
+        "description": desc,
+        "params": {
+            "max_time": {"value": 20.0, "help": "Episode time limit in seconds (thesis: 20)."},
+            "alpha0": {"value": 0.3, "help": "Initial step size of Q(lambda) (section 4.5.2)."},
+            "tau0": {"value": 5.0, "help": "Initial Boltzmann temperature (section 4.5.2)."},
+        },
+        "run": {"episodes": 1000, "seed": 1},
+        "nodes": nodes,
+        "links": [{"from": a, "to": b} for a, b in L],
+    }
+
+
+def collect_graph():
+    """Random motions in the 5-DoF configuration, fitted by the dynamics-based allocation."""
+    return {
+        "skygraph": 1,
+        "name": "Dynamics-based allocation for 5-DoF (random motions)",
+        "description": "Collects the data of the dynamics-based BF allocation (thesis section "
+                       "2.3.3): the humanoid in the 5-DoF configuration makes random Grid3 "
+                       "motions (target joint displacements of pi/12 for 0.1 s), and "
+                       "DynamicsAllocation fits the NGnet dynamics model of eq. 2.9 by EM with "
+                       "unit division and deletion over eq. 6.20's state, then writes its 202 "
+                       "BFs to dynamics_bfs.json in the run directory. "
+                       "graphs/humanoid/bfs/5dof_dyn.json is the output of this graph.",
+        "params": {
+            "episodes": {"value": 8, "help": "Episodes of random motion before EM runs."},
+            "max_time": {"value": 10.0, "help": "Length of each random-motion episode (s)."},
+        },
+        "run": {"episodes": 8, "seed": 1},
+        "nodes": [
+            {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005, "max_time": "$max_time"}},
+            {"id": "robot", "type": "Humanoid"},
+            {"id": "dof", "type": "HumanoidDoF", "params": {"dof": 5}},
+            {"id": "act", "type": "GridActions", "params": {
+                "n_grid": 3, "duration": 0.1, "controller": "target", "cp": selection(5, 5)}},
+            {"id": "random", "type": "RandomActions"},
+            {"id": "dyn", "type": "DynamicsAllocation", "params": {
+                "units": 202, "episodes": "$episodes", "every": 1}},
+        ],
+        "links": [{"from": a, "to": b} for a, b in [
+            ("loop.episode_start", "robot.episode_start"),
+            ("loop.episode_start", "dyn.episode_start"),
+            ("loop.episode_start", "random.next"),
+            ("loop.control_step", "act.control_step"),
+            ("loop.control_step", "robot.control_step"),
+            ("loop.control_step", "dyn.control_step"),
+            ("robot.state", "dof.whole_state"),
+            ("act.command", "dof.command"),
+            ("dof.whole_command", "robot.command"),
+            ("dof.state", "act.state"),
+            ("act.size", "random.size"),
+            ("random.action", "act.execute"),
+            ("random.action", "loop.action"),
+            ("act.action_end", "random.next"),
+            ("dof.state", "dyn.state"),
+            ("act.command", "dyn.command"),
+            ("robot.end", "loop.end_episode"),
+            ("loop.episode_end", "dyn.episode_end"),
+        ]],
+    }
+
+
+def write(path, g):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(g, f, indent=2)
+        f.write("\n")
+
+
+def main():
+    for cond in CONDITIONS:
+        task = "crawling_4dof" if cond == "4dof_grid" else "crawling"
+        methods = ["dcob", "wf_dcob", "grid3", "wf3"] + (["grid5", "wf5"] if cond in GRID5 else [])
+        for m in methods:
+            write(os.path.join(HERE, "crawl", f"{cond}_{m}.json"), graph(cond, m, task))
+    for m in ["dcob", "wf_dcob", "grid3", "wf3", "grid5", "wf5"]:
+        write(os.path.join(HERE, "turn", f"4dof_grid_{m}.json"), graph("4dof_grid", m, "turning"))
+    write(os.path.join(HERE, "collect", "5dof_random.json"), collect_graph())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,254 @@
+// Speed of the ODE humanoid: the bare model, a graph run through the engine, and rendering.
+//   bench_humanoid [--graph PATH] [--episodes N] [--seconds S] [--set NAME=VALUE]... [--json FILE]
+// bare_sim_per_wall: HumanoidModel stepped directly in 5 ms control steps with sinusoidal joint
+//   targets (the robot stays upright) for S simulated seconds (default 20).
+// sim_per_wall: the graph run by the real runner (logging into a temporary run directory) for N
+//   episodes (default 3); simulated seconds are the sum of episodes.csv's sim_time.
+// render_ms: mean time of one 640x480 frame of the robot (skygraph-run render's size and camera).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/run/runner.h"
+#include "nodes/register_all.h"
+#include "sims/humanoid/humanoid_model.h"
+#include "sims/render/renderer.h"
+
+namespace {
+
+using namespace skygraph;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Processor time of the process, printed next to wall time: on a shared machine it is the
+// steadier figure.
+double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// Arms swinging, knees bending and the hips rolling a little, slowly enough to stay upright.
+Eigen::VectorXd sineTargets(double t) {
+  constexpr double w = 2 * std::numbers::pi;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(humanoid::kJointCount);
+  q[1] = 0.8 * std::sin(w * 1.0 * t);
+  q[4] = 0.8 * std::sin(w * 1.0 * t + 1.0);
+  q[3] = 0.6 * std::sin(w * 1.5 * t);
+  q[6] = -0.6 * std::sin(w * 1.5 * t);
+  q[2] = -0.2 - 0.2 * std::sin(w * 0.7 * t);
+  q[5] = 0.2 + 0.2 * std::sin(w * 0.7 * t);
+  const double bend = 1 - std::cos(w * 0.5 * t);
+  q[8] = q[13] = 0.15 * bend;
+  q[9] = q[14] = -0.3 * bend;
+  q[10] = q[15] = 0.15 * bend;
+  const double roll = 0.05 * std::sin(w * 0.5 * t);
+  q[7] = q[12] = roll;
+  q[11] = q[16] = -roll;
+  return q;
+}
+
+struct BareResult {
+  double sim_per_wall = 0;
+  double sim_per_cpu = 0;
+  double us_per_physics_step = 0;
+  bool upright = false;
+};
+
+BareResult benchBare(double seconds, int iterations) {
+  humanoid::HumanoidOptions o;
+  o.quick_step_iterations = iterations;
+  humanoid::HumanoidModel model(o);
+  constexpr double kControl = 0.005;
+  const long steps = std::max(1L, std::lround(seconds / kControl));
+  const auto t0 = Clock::now();
+  const double c0 = cpuSeconds();
+  for (long k = 0; k < steps; ++k) {
+    model.setTargets(sineTargets(static_cast<double>(k) * kControl));
+    model.step(kControl);
+  }
+  const double wall = secondsSince(t0);
+  const double cpu = cpuSeconds() - c0;
+  BareResult r;
+  r.sim_per_wall = model.time() / wall;
+  r.sim_per_cpu = model.time() / cpu;
+  r.us_per_physics_step = 1e6 * wall / (model.time() / o.time_step);
+  r.upright = !model.unstable() && model.bodyHeight() > 0.2;
+  return r;
+}
+
+// The robot as HumanoidNode::appendScene draws it.
+render::Scene robotScene(const humanoid::HumanoidModel& model) {
+  render::Scene scene;
+  for (const humanoid::Shape& s : model.shapes()) {
+    render::Shape r;
+    r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Box
+             : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Capsule
+                                                        : render::Shape::Sphere;
+    for (int i = 0; i < 3; ++i) {
+      r.size[static_cast<size_t>(i)] = s.size[i];
+      r.position[static_cast<size_t>(i)] = s.position[i];
+    }
+    for (int i = 0; i < 9; ++i) r.rotation[static_cast<size_t>(i)] = s.rotation(i / 3, i % 3);
+    if (s.link <= 1) r.color = {0.55f, 0.6f, 0.7f};
+    scene.shapes.push_back(r);
+  }
+  const Eigen::VectorXd x = model.state();
+  scene.follow = {x[0], x[1], 0.12};
+  scene.grid_spacing = 0.1;
+  return scene;
+}
+
+double benchRender(int frames) {
+  humanoid::HumanoidModel model;
+  std::vector<render::Scene> scenes;
+  for (int i = 0; i < 10; ++i) {
+    model.setTargets(sineTargets(0.1 * i));
+    model.step(0.1);
+    scenes.push_back(robotScene(model));
+  }
+  render::Renderer renderer(640, 480);
+  render::Camera camera;
+  camera.distance = 0.9;
+  renderer.render(scenes[0], camera);  // warm-up: textures, first-use costs
+  const auto t0 = Clock::now();
+  for (int i = 0; i < frames; ++i) renderer.render(scenes[static_cast<size_t>(i) % scenes.size()], camera);
+  return 1e3 * secondsSince(t0) / frames;
+}
+
+struct EngineResult {
+  bool ok = false;
+  double sim_seconds = 0;
+  double wall = 0;
+  double cpu = 0;
+  double steps = 0;
+};
+
+EngineResult benchEngine(const std::filesystem::path& graph, long episodes,
+                         const std::vector<std::pair<std::string, std::string>>& sets) {
+  namespace fs = std::filesystem;
+  NodeRegistry registry;
+  registerAllNodes(registry);
+  const fs::path tmp = fs::temp_directory_path() / "skygraph-bench-humanoid";
+  fs::remove_all(tmp);
+  RunOptions o;
+  o.graph_file = graph;
+  o.episodes = episodes;
+  o.seed = 1;
+  o.out_dir = tmp;
+  o.sets = sets;
+  std::ostringstream sink, err;
+  EngineResult r;
+  const auto t0 = Clock::now();
+  const double c0 = cpuSeconds();
+  const int code = startRun(o, registry, sink, err);
+  r.wall = secondsSince(t0);
+  r.cpu = cpuSeconds() - c0;
+  if (code != kExitOk) {
+    std::fprintf(stderr, "%s: run failed (exit %d):\n%s", graph.string().c_str(), code,
+                 err.str().c_str());
+    return r;
+  }
+  // episode,return,steps,actions,sim_time,wall_time
+  std::ifstream csv(tmp / "episodes.csv");
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string f[6];
+    for (auto& x : f) std::getline(row, x, ',');
+    r.steps += std::stod(f[2]);
+    r.sim_seconds += std::stod(f[4]);
+  }
+  fs::remove_all(tmp);
+  r.ok = r.sim_seconds > 0;
+  if (!r.ok) std::fprintf(stderr, "%s: the run logged no simulated time\n", graph.string().c_str());
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string graph = SKYGRAPH_SOURCE_DIR "/graphs/humanoid/crawl/3dof_grid_dcob.json";
+  long episodes = 3;
+  double seconds = 20;
+  std::string json_file;
+  std::vector<std::pair<std::string, std::string>> sets;
+  for (int i = 1; i < argc; ++i) {
+    const bool more = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--graph") && more) {
+      graph = argv[++i];
+    } else if (!std::strcmp(argv[i], "--episodes") && more) {
+      episodes = std::max(1L, std::atol(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--seconds") && more) {
+      seconds = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--json") && more) {
+      json_file = argv[++i];
+    } else if (!std::strcmp(argv[i], "--set") && more && std::strchr(argv[i + 1], '=')) {
+      const std::string kv = argv[++i];
+      sets.emplace_back(kv.substr(0, kv.find('=')), kv.substr(kv.find('=') + 1));
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_humanoid [--graph PATH] [--episodes N] [--seconds S] "
+                   "[--set NAME=VALUE]... [--json FILE]\n");
+      return 2;
+    }
+  }
+  if (!std::filesystem::exists(graph)) {
+    std::fprintf(stderr, "bench_humanoid: %s does not exist; pass --graph PATH (e.g. %s)\n",
+                 graph.c_str(), SKYGRAPH_SOURCE_DIR "/graphs/humanoid/stand.json");
+    return 2;
+  }
+  if (!(seconds > 0)) {
+    std::fprintf(stderr, "bench_humanoid: --seconds must be > 0\n");
+    return 2;
+  }
+
+  std::printf("bare HumanoidModel, %.0f simulated s of sinusoidal targets, 5 ms control steps\n",
+              seconds);
+  std::printf("  %-10s %12s %16s %11s %8s\n", "iterations", "sim s/wall s", "us/physics step",
+              "sim s/cpu s", "upright");
+  BareResult bare;
+  for (int it : {20, 10, 5}) {
+    const BareResult b = benchBare(seconds, it);
+    if (it == 20) bare = b;
+    std::printf("  %-10d %12.2f %16.2f %11.2f %8s%s\n", it, b.sim_per_wall, b.us_per_physics_step,
+                b.sim_per_cpu, b.upright ? "yes" : "NO", it == 20 ? "   (default, reported)" : "");
+  }
+
+  const double render_ms = benchRender(30);
+  std::printf("render 640x480 (supersample 1): %.2f ms per frame\n", render_ms);
+
+  std::printf("engine: %s, %ld episodes\n", graph.c_str(), episodes);
+  const EngineResult e = benchEngine(graph, episodes, sets);
+  if (!e.ok) return 3;
+  const double sim_per_wall = e.sim_seconds / e.wall;
+  std::printf("  %.2f simulated s in %.2f wall s: %.2f sim s/wall s (%.1f us per control step); "
+              "%.2f sim s/cpu s\n",
+              e.sim_seconds, e.wall, sim_per_wall, 1e6 * e.wall / e.steps, e.sim_seconds / e.cpu);
+  std::printf("  engine / bare: %.3f (wall), %.3f (cpu)\n", sim_per_wall / bare.sim_per_wall,
+              e.sim_seconds / e.cpu / bare.sim_per_cpu);
+
+  if (!json_file.empty()) {
+    const Json out = {{"sim_per_wall", sim_per_wall},
+                      {"bare_sim_per_wall", bare.sim_per_wall},
+                      {"render_ms", render_ms}};
+    std::ofstream file(json_file);
+    file << out.dump(2) << "\n";
+    if (!file) {
+      std::fprintf(stderr, "bench_humanoid: cannot write %s\n", json_file.c_str());
+      return 3;
+    }
+  }
+  return 0;
+}

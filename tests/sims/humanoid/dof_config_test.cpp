@@ -1,0 +1,100 @@
+#include "sims/humanoid/dof_config.h"
+
+#include <gtest/gtest.h>
+
+#include "sims/humanoid/humanoid_model.h"
+
+namespace skygraph::humanoid {
+namespace {
+
+TEST(DoFConfig, EachConfigurationHasItsReducedJoints) {
+  for (auto [dof, n_d] : {std::pair{3, 3}, {4, 4}, {5, 5}, {6, 6}, {7, 7}, {16, 16}}) {
+    const Eigen::MatrixXd C = couplingMatrix(dofGroups(dof));
+    EXPECT_EQ(C.rows(), kJointCount);
+    EXPECT_EQ(C.cols(), n_d) << dof;
+    EXPECT_TRUE(checkCouplingMatrix(C).empty()) << dof;
+    // The reduction inverts the expansion: q_ND = C_q (C_U q_ND).
+    EXPECT_TRUE((jointReduction(C) * C).isApprox(Eigen::MatrixXd::Identity(n_d, n_d)));
+  }
+  // 16-DoF fixes the head only.
+  EXPECT_EQ(couplingMatrix(dofGroups(16)).row(0).norm(), 0.0);
+  EXPECT_THROW(dofGroups(8), std::invalid_argument);
+}
+
+TEST(DoFConfig, ThesisCouplings) {
+  const Eigen::MatrixXd C3 = couplingMatrix(dofGroups(3));
+  for (int j : {1, 3, 4, 6}) EXPECT_EQ(C3(j, 0), 1.0) << j;
+  for (int j : {8, 13}) EXPECT_EQ(C3(j, 1), 1.0) << j;
+  for (int j : {9, 10, 14, 15}) EXPECT_EQ(C3(j, 2), 1.0) << j;
+  EXPECT_EQ(C3.cwiseAbs().sum(), 10.0);
+  const Eigen::MatrixXd C4 = couplingMatrix(dofGroups(4));
+  EXPECT_EQ(C4(8, 2) + C4(9, 2) + C4(10, 2), 3.0);
+  EXPECT_EQ(C4(13, 3) + C4(14, 3) + C4(15, 3), 3.0);
+  // Mirrored roll joints move with opposite signs.
+  const Eigen::MatrixXd C7 = couplingMatrix(dofGroups(7));
+  EXPECT_EQ(C7(7, 5), 1.0);
+  EXPECT_EQ(C7(12, 5), -1.0);
+  EXPECT_EQ(C7(2, 6), 1.0);
+  EXPECT_EQ(C7(5, 6), -1.0);
+}
+
+TEST(DoFConfig, StateOfEquation620) {
+  const Eigen::MatrixXd C = couplingMatrix(dofGroups(5));
+  const Eigen::MatrixXd X = stateReduction(C);
+  ASSERT_EQ(X.rows(), 21);
+  ASSERT_EQ(X.cols(), kStateDim);
+  Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(kStateDim, 0.0, kStateDim - 1.0);
+  const Eigen::VectorXd x = X * w;
+  EXPECT_EQ(x[0], 2.0);  // c_0z; c_0x and c_0y are left out
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(x[1 + i], 3.0 + i);
+  // q of group {1, 4}: the mean of joints 1 and 4 (whole-state entries 14 and 17).
+  EXPECT_DOUBLE_EQ(x[5], (14.0 + 17.0) / 2);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(x[10 + i], 7.0 + i);   // velocity
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(x[13 + i], 10.0 + i);  // angular velocity
+  EXPECT_DOUBLE_EQ(x[16], (31.0 + 34.0) / 2);                  // dq of group {1, 4}
+  EXPECT_EQ(reducedAnglesAt(), 5);
+  EXPECT_EQ(reducedVelocitiesAt(5), 16);
+}
+
+TEST(DoFConfig, BadCouplingMatricesAreNamed) {
+  EXPECT_EQ(checkCouplingMatrix(Eigen::MatrixXd::Ones(16, 3)).front(),
+            "C_U has 16 rows; it needs one per joint (17)");
+  Eigen::MatrixXd two = couplingMatrix(dofGroups(3));
+  two(8, 0) = 1.0;  // q8 in the arm group and the hip group
+  EXPECT_EQ(checkCouplingMatrix(two).front(), "joint q8 is in two groups (columns 0 and 1)");
+  Eigen::MatrixXd empty = Eigen::MatrixXd::Zero(17, 2);
+  empty(3, 0) = 1.0;
+  EXPECT_EQ(checkCouplingMatrix(empty).front(), "column 1 of C_U drives no joint");
+  Eigen::MatrixXd nan = couplingMatrix(dofGroups(3));
+  nan(0, 0) = std::nan("");
+  EXPECT_EQ(checkCouplingMatrix(nan).front(), "C_U has a non-finite entry");
+}
+
+// humanoid01.md: check each coupling's signs against the model's axes, so that a symmetric
+// command gives a symmetric pose. Left and right links mirror in y about the body's plane.
+TEST(DoFConfig, SymmetricCommandGivesSymmetricPose) {
+  const Eigen::MatrixXd C = couplingMatrix(dofGroups(7));
+  Eigen::VectorXd u(7);
+  u << 0.4, -0.3, 0.3, -0.4, 0.2, 0.15, -0.3;
+  HumanoidModel m;
+  m.setTargets(C * u);
+  m.step(0.5);
+  ASSERT_FALSE(m.unstable());
+  const auto shapes = m.shapes();
+  const double y0 = m.state()[1];
+  const std::pair<int, int> mirror[] = {{2, 5}, {3, 6}, {4, 7}, {8, 13}, {9, 14},
+                                        {10, 15}, {11, 16}, {12, 17}};
+  double worst = 0;
+  for (auto [l, r] : mirror) {
+    const Eigen::Vector3d a = shapes[static_cast<size_t>(l)].position;
+    const Eigen::Vector3d b = shapes[static_cast<size_t>(r)].position;
+    worst = std::max({worst, std::abs(a.x() - b.x()), std::abs(a.z() - b.z()),
+                      std::abs((a.y() - y0) + (b.y() - y0))});
+  }
+  // The pose moved (the joints are far from zero) and stayed mirrored to well under a mm.
+  EXPECT_GT((shapes[4].position - HumanoidModel().shapes()[4].position).norm(), 0.01);
+  EXPECT_LT(worst, 1e-3);
+}
+
+}  // namespace
+}  // namespace skygraph::humanoid
