@@ -168,11 +168,18 @@ HumanoidModel::~HumanoidModel() {
   // The geoms belong to no space, so nothing else destroys them.
   for (dGeomID g : geoms_) dGeomDestroy(g);
   dGeomDestroy(ground_);
+  dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
   dWorldDestroy(world_);
+  dThreadingFreeImplementation(threading_);
 }
 
 void HumanoidModel::build() {
   world_ = dWorldCreate();
+  // ODE's default stepping "threading" is one object for the whole process; a world of its own
+  // lets two robots step in two threads (seeds run side by side) without corrupting it.
+  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
+                                       threading_);
   dWorldSetGravity(world_, 0, 0, -kGravity);
   dWorldSetCFM(world_, kWorldCfm);
   dWorldSetQuickStepNumIterations(world_, options_.quick_step_iterations);

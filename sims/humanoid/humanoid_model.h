@@ -12,6 +12,7 @@ struct dxBody;
 struct dxGeom;
 struct dxJoint;
 struct dxJointGroup;
+struct dxThreadingImplementation;
 struct dContact;
 
 namespace skygraph::humanoid {
@@ -105,6 +106,7 @@ class HumanoidModel {
 
   HumanoidOptions options_;
   dxWorld* world_ = nullptr;
+  dxThreadingImplementation* threading_ = nullptr;
   dxGeom* ground_ = nullptr;
   dxJointGroup* contacts_ = nullptr;
   std::array<dxBody*, kLinkCount> bodies_{};

@@ -156,6 +156,17 @@ const BadCase kCases[] = {
      "node 'learner' (QLambda): parameter 'alpha0': 1.5 is out of range: must be in [0, 1]"},
     {"qlambda_tau_negative.json", 9, 127,
      "node 'learner' (QLambda): parameter 'tau0': -0.1 is out of range: must be >= 0"},
+    // The humanoid's DoF configurations and the NGnet's BF files (the HumanoidML issue).
+    {"humanoid_coupling_wrong_size.json", 6, 63,
+     "node 'n' (HumanoidDoF): parameter 'coupling': C_U has 16 rows; it needs one per joint (17)"},
+    {"humanoid_coupling_joint_twice.json", 6, 63,
+     "node 'n' (HumanoidDoF): parameter 'coupling': joint q8 is in two groups (columns 0 and 1)"},
+    {"humanoid_dof_unknown.json", 6, 58,
+     "node 'n' (HumanoidDoF): parameter 'dof': no DoF configuration 8 (the thesis defines 3, 4, "
+     "5, 6, 7 and 16)"},
+    {"ngnet_bf_file_missing.json", 6, 78,
+     "node 'n' (NGnet): parameter 'bf_file': BF file '{dir}/no_such_bfs.json' cannot be read "
+     "(missing, or not a file)"},
     {"qlambda_unknown_trace.json", 9, 161,
      "node 'learner' (QLambda): parameter 'trace': \"dutch\" is not one of \"replacing\", "
      "\"replacing_max\", \"accumulating\""},
