@@ -120,7 +120,7 @@ def graph(cond, method, task):
         ("act.command", "dof.command"),
         ("dof.whole_command", "robot.command"),
         (bf_in, "bf.state"),
-        (bf_in if method in ("dcob", "wf_dcob") else bf_in, "act.state"),
+        (bf_in, "act.state"),
         ("bf.features", "learner.features"),
         ("bf.size", "q.feature_count"),
         ("q.avf", "learner.avf"),

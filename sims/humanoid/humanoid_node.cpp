@@ -15,8 +15,8 @@ void HumanoidNode::reset() {
   publish();
 }
 
-void HumanoidNode::appendScene(render::Scene& scene) const {
-  for (const humanoid::Shape& s : model_->shapes()) {
+void appendHumanoidScene(const humanoid::HumanoidModel& model, render::Scene& scene) {
+  for (const humanoid::Shape& s : model.shapes()) {
     render::Shape r;
     r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Box
              : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Capsule
@@ -31,9 +31,12 @@ void HumanoidNode::appendScene(render::Scene& scene) const {
     scene.shapes.push_back(r);
   }
   // The camera follows the body at a fixed height, so a crawl stays in the picture.
-  scene.follow = {state_[0], state_[1], 0.12};
+  const Eigen::VectorXd x = model.state();
+  scene.follow = {x[0], x[1], 0.12};
   scene.grid_spacing = 0.1;
 }
+
+void HumanoidNode::appendScene(render::Scene& scene) const { appendHumanoidScene(*model_, scene); }
 
 void HumanoidNode::publish() {
   state_ = model_->state();

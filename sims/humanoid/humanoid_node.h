@@ -9,6 +9,9 @@
 
 namespace skygraph {
 
+// The robot's links as render shapes, with a camera that follows the body.
+void appendHumanoidScene(const humanoid::HumanoidModel& model, render::Scene& scene);
+
 // The ODE humanoid of section 2.4.2 as a node: each control step it takes the 17 joint targets
 // (or torques) from `command`, advances the simulation by dt, and publishes the whole-body state.
 class HumanoidNode final : public Module, public render::SceneSource {

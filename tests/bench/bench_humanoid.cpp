@@ -23,6 +23,7 @@
 #include "engine/run/runner.h"
 #include "nodes/register_all.h"
 #include "sims/humanoid/humanoid_model.h"
+#include "sims/humanoid/humanoid_node.h"
 #include "sims/render/renderer.h"
 
 namespace {
@@ -87,25 +88,9 @@ BareResult benchBare(double seconds, int iterations) {
   return r;
 }
 
-// The robot as HumanoidNode::appendScene draws it.
 render::Scene robotScene(const humanoid::HumanoidModel& model) {
   render::Scene scene;
-  for (const humanoid::Shape& s : model.shapes()) {
-    render::Shape r;
-    r.kind = s.kind == humanoid::Shape::Kind::box       ? render::Shape::Box
-             : s.kind == humanoid::Shape::Kind::capsule ? render::Shape::Capsule
-                                                        : render::Shape::Sphere;
-    for (int i = 0; i < 3; ++i) {
-      r.size[static_cast<size_t>(i)] = s.size[i];
-      r.position[static_cast<size_t>(i)] = s.position[i];
-    }
-    for (int i = 0; i < 9; ++i) r.rotation[static_cast<size_t>(i)] = s.rotation(i / 3, i % 3);
-    if (s.link <= 1) r.color = {0.55f, 0.6f, 0.7f};
-    scene.shapes.push_back(r);
-  }
-  const Eigen::VectorXd x = model.state();
-  scene.follow = {x[0], x[1], 0.12};
-  scene.grid_spacing = 0.1;
+  appendHumanoidScene(model, scene);
   return scene;
 }
 
