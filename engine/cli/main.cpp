@@ -2,8 +2,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,10 +26,13 @@ const char* kUsage =
     "      graph.json, run.json, episodes.csv, events.jsonl, checkpoints/.\n"
     "  skygraph-run resume DIR [--episodes N]\n"
     "      Continues the run in DIR from its last checkpoint, up to N episodes in all.\n"
-    "  skygraph-run render GRAPH [--episodes N] [--fps F] [--frames DIR] [--seed S]\n"
+    "  skygraph-run render GRAPH [--episodes N] [--draw K,L,...] [--fps F] [--frames DIR] [--seed S]\n"
     "                            [--set NAME=VALUE ...]\n"
     "      Runs N episodes (default 1) and draws the last one as PNG frames, F per simulated\n"
     "      second (default 10), plus a contact sheet DIR/sheet.png (default DIR: frames).\n"
+    "      --draw draws the listed episodes instead (several: DIR/episode-K/); a seed's\n"
+    "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
+    "      can be drawn again.\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
@@ -71,6 +76,7 @@ struct Args {
   bool json = false;
   double fps = 10;
   std::string frames = "frames";
+  std::vector<long> draw;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -122,6 +128,15 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       if (value.empty() || *end != '\0' || !(f > 0) || f > 1000)
         return "--fps needs a number in (0, 1000], not '" + value + "'";
       r.fps = f;
+    } else if (name == "--draw") {
+      std::stringstream list(value);
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        if (!parseLong(item, 0, n))
+          return "--draw needs episode numbers >= 0 separated by commas, not '" + value + "'";
+        r.draw.push_back(n);
+      }
+      if (r.draw.empty()) return "--draw needs at least one episode number";
     } else if (name == "--frames") {
       if (value.empty()) return "--frames needs a directory";
       r.frames = value;
@@ -200,13 +215,17 @@ int main(int argc, char** argv) {
     return startRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "render") {
-    if (auto e = parseArgs(rest, {"--episodes", "--fps", "--frames", "--seed", "--set"}, args);
+    if (auto e = parseArgs(rest, {"--episodes", "--draw", "--fps", "--frames", "--seed", "--set"},
+                           args);
         !e.empty())
       return usage(e);
     if (args.positional.size() != 1) return usage("render needs exactly one GRAPH file");
     render::RenderOptions o;
     o.graph_file = args.positional[0];
-    o.episodes = args.episodes.value_or(1);
+    o.draw = args.draw;
+    // Without --episodes, the run lasts up to the last episode to draw.
+    o.episodes = args.episodes.value_or(
+        args.draw.empty() ? 1 : *std::max_element(args.draw.begin(), args.draw.end()) + 1);
     o.fps = args.fps;
     o.frames_dir = args.frames;
     o.seed = args.seed.value_or(1);

@@ -24,6 +24,8 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
   g->setClock(ep, 0);
   episode_start.emit({ep});
   g->applyPending();
+  // The reset state is a safe point too: a viewer shows the episode from its first pose.
+  if (hook_) hook_();
   while (end_reason_.empty()) {
     control_step.emit({ep, steps, time_, h});
     ++steps;

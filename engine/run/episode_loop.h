@@ -25,7 +25,7 @@ class EpisodeLoop final : public Module {
   // Ends the episode in progress at the next safe point (the second Ctrl-C of a run).
   void requestStop() { stop_.store(true); }
   void clearStop() { stop_.store(false); }
-  // Called at every safe point, after each control step: where a viewer pauses, steps one
+  // Called at every safe point, at the start of an episode and after each control step: where a viewer pauses, steps one
   // action at a time, or slows a run to real time. Empty for headless runs.
   void setSafePointHook(std::function<void()> hook) { hook_ = std::move(hook); }
   long stepsDone() const { return steps_; }

@@ -12,8 +12,11 @@ import os
 HERE = os.path.dirname(os.path.abspath(__file__))
 PI = math.pi
 
-# Reduced-joint ranges (radians): the intersection of the coupled joints' ranges in
-# ../shared/data/humanoid01.md (mirrored roll joints enter with their sign).
+# Reduced-joint ranges (radians) from ../shared/data/humanoid01.md. A leg group spans the
+# intersection of its joints' ranges, each joint entering with its coupling sign (the 4-DoF
+# leg folds hip +u, knee -u, ankle +u; mirrored roll joints enter with their sign). An arm
+# group spans its shoulder's range: the elbow follows until its own stop, as the 3-DoF grid of
+# the SkyAI benchmark (shoulder -pi/2 .. pi) does.
 ARM_PITCH = [-0.5 * PI, 0.99 * PI]
 ELBOW = [-0.5 * PI, 0.5 * PI]
 HIP = [-0.5 * PI, 0.5 * PI]
@@ -21,9 +24,10 @@ KNEE = [-0.78 * PI, PI / 18]
 ANKLE = [-PI, PI]
 HIP_ROLL = [-0.5 * PI, PI / 9]
 SHOULDER_ROLL = [-0.99 * PI, PI / 12]
+LEG_FOLD = [-PI / 18, 0.5 * PI]  # hip u, knee -u, ankle u
 RANGES = {
-    3: [ELBOW, HIP, KNEE],  # {1,3,4,6} limited by the elbows; {9,10,14,15} by the knees
-    4: [ELBOW, ELBOW, [-0.5 * PI, PI / 18], [-0.5 * PI, PI / 18]],
+    3: [ARM_PITCH, HIP, KNEE],  # the ankles (-u) have room for the whole knee range
+    4: [ARM_PITCH, ARM_PITCH, LEG_FOLD, LEG_FOLD],
     5: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE],
     6: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL],
     7: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL, SHOULDER_ROLL],

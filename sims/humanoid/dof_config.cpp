@@ -16,14 +16,23 @@ JointGroup same(std::vector<int> joints) {
 // J5, J7 against J12), so a symmetric pair moves with opposite signs.
 JointGroup mirrored(int a, int b) { return {{a, b}, {1.0, -1.0}}; }
 
+JointGroup withSigns(std::vector<int> joints, std::vector<double> signs) {
+  return {std::move(joints), std::move(signs)};
+}
+
 }  // namespace
 
 std::vector<JointGroup> dofGroups(int dof) {
   switch (dof) {
     case 3:
-      return {same({1, 3, 4, 6}), same({8, 13}), same({9, 10, 14, 15})};
+      // The ankles turn against the knees so the feet stay parallel to the thighs (the signs
+      // of the SkyAI benchmark's humanoid01 3-DoF command table).
+      return {same({1, 3, 4, 6}), same({8, 13}), withSigns({9, 10, 14, 15}, {1, -1, 1, -1})};
     case 4:
-      return {same({1, 3}), same({4, 6}), same({8, 9, 10}), same({13, 14, 15})};
+      // One DoF per leg folds hip, knee and ankle together: the knee bends against the hip
+      // (SkyAI's humanoid01 4-DoF table), so a positive command flexes the whole leg.
+      return {same({1, 3}), same({4, 6}), withSigns({8, 9, 10}, {1, -1, 1}),
+              withSigns({13, 14, 15}, {1, -1, 1})};
     case 5:
       return {same({1, 4}), same({3, 6}), same({8, 13}), same({9, 14}), same({10, 15})};
     case 6: {

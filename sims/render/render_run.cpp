@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <set>
 #include <ostream>
 #include <sstream>
 
@@ -16,6 +17,37 @@ namespace skygraph::render {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Writes one drawn episode's frames and its contact sheet into `dir`; an error text or empty.
+std::string writeEpisode(const std::vector<Image>& frames, const std::vector<double>& times,
+                         int sheet_frames, const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return "cannot create " + dir.string() + ": " + ec.message();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    std::ostringstream name;
+    name << "frame-" << std::setw(5) << std::setfill('0') << i << ".png";
+    if (auto e = writePng(frames[i], (dir / name.str()).string()); !e.empty()) return e;
+  }
+  // The sheet: frames spread evenly over the episode, each with its time.
+  std::vector<Image> picked;
+  std::vector<std::string> labels;
+  const size_t n = std::min(frames.size(), static_cast<size_t>(std::max(1, sheet_frames)));
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = n == 1 ? 0 : k * (frames.size() - 1) / (n - 1);
+    picked.push_back(frames[i]);
+    std::ostringstream label;
+    label << "t = " << std::fixed << std::setprecision(2) << times[i] << " s";
+    labels.push_back(label.str());
+  }
+  if (picked.empty()) return {};
+  return writePng(contactSheet(picked, labels, static_cast<int>(picked.size())),
+                  (dir / "sheet.png").string());
+}
+
+}  // namespace
+
 int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream& out,
               std::ostream& err) {
   if (o.width < 1 || o.height < 1) {
@@ -24,6 +56,13 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
   }
   if (!(o.fps > 0) || o.episodes < 1) {
     err << "error: render: --fps must be > 0 and --episodes >= 1\n";
+    return 2;
+  }
+  std::set<long> drawn(o.draw.begin(), o.draw.end());
+  if (drawn.empty()) drawn.insert(o.episodes - 1);
+  if (*drawn.begin() < 0 || *drawn.rbegin() >= o.episodes) {
+    err << "error: render: --draw lists episode " << (*drawn.begin() < 0 ? *drawn.begin() : *drawn.rbegin())
+        << ", but the run has episodes 0 to " << o.episodes - 1 << "\n";
     return 2;
   }
   LoadOptions lo;
@@ -52,30 +91,44 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
     err << "error: cannot create " << o.frames_dir.string() << ": " << ec.message() << "\n";
     return 2;
   }
-  std::vector<Image> frames;
-  std::vector<double> times;
   try {
     Renderer renderer(o.width, o.height);
     r.graph->resetAll();
-    for (long e = 0; e + 1 < o.episodes; ++e) loop->runEpisode(e);
-    // The last episode, drawn every 1/fps of simulated time (and at its start).
-    double next = 0;
-    auto draw = [&] {
-      const double t = static_cast<const OutPort<double>*>(loop->port("time"))->get();
-      if (t + 1e-9 < next) return;
-      next += 1.0 / o.fps;
-      Scene scene;
-      for (const SceneSource* s : sources) s->appendScene(scene);
-      if (scene.shapes.empty()) return;
-      Camera cam;
-      cam.distance = 0.9;
-      frames.push_back(renderer.render(scene, cam));
-      times.push_back(t);
-    };
-    loop->setSafePointHook(draw);
-    draw();
-    loop->runEpisode(o.episodes - 1);
-    loop->setSafePointHook(nullptr);
+    for (long e = 0; e <= *drawn.rbegin(); ++e) {
+      if (!drawn.count(e)) {
+        loop->runEpisode(e);
+        continue;
+      }
+      // Drawn every 1/fps of simulated time, from the episode's reset state on (the loop's
+      // first safe point).
+      std::vector<Image> frames;
+      std::vector<double> times;
+      double next = 0;
+      auto draw = [&] {
+        const double t = static_cast<const OutPort<double>*>(loop->port("time"))->get();
+        if (t + 1e-9 < next) return;
+        next += 1.0 / o.fps;
+        Scene scene;
+        for (const SceneSource* s : sources) s->appendScene(scene);
+        if (scene.shapes.empty()) return;
+        Camera cam;
+        cam.distance = 0.9;
+        frames.push_back(renderer.render(scene, cam));
+        times.push_back(t);
+      };
+      loop->setSafePointHook(draw);
+      const EpisodeResult result = loop->runEpisode(e);
+      loop->setSafePointHook(nullptr);
+      const fs::path dir =
+          drawn.size() == 1 ? o.frames_dir : o.frames_dir / ("episode-" + std::to_string(e));
+      if (auto problem = writeEpisode(frames, times, o.sheet_frames, dir); !problem.empty()) {
+        err << "error: " << problem << "\n";
+        return 3;
+      }
+      out << "rendered " << frames.size() << " frames of episode " << e << " (return "
+          << result.total_return << ") into " << dir.string()
+          << " (contact sheet: " << (dir / "sheet.png").string() << ")\n";
+    }
   } catch (const RunFailure& f) {
     err << "error: module '" << f.moduleId() << "': " << f.what() << "\n";
     return 3;
@@ -83,36 +136,6 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
     err << "error: render: " << e.what() << "\n";
     return 3;
   }
-  for (size_t i = 0; i < frames.size(); ++i) {
-    std::ostringstream name;
-    name << "frame-" << std::setw(5) << std::setfill('0') << i << ".png";
-    if (auto e = writePng(frames[i], (o.frames_dir / name.str()).string()); !e.empty()) {
-      err << "error: " << e << "\n";
-      return 3;
-    }
-  }
-  // The sheet: frames spread evenly over the episode, each with its time.
-  std::vector<Image> picked;
-  std::vector<std::string> labels;
-  const size_t n = std::min(frames.size(), static_cast<size_t>(std::max(1, o.sheet_frames)));
-  for (size_t k = 0; k < n; ++k) {
-    const size_t i = n == 1 ? 0 : k * (frames.size() - 1) / (n - 1);
-    picked.push_back(frames[i]);
-    std::ostringstream label;
-    label << "t = " << std::fixed << std::setprecision(2) << times[i] << " s";
-    labels.push_back(label.str());
-  }
-  if (!picked.empty()) {
-    const fs::path sheet = o.frames_dir / "sheet.png";
-    if (auto e = writePng(contactSheet(picked, labels, static_cast<int>(picked.size())), sheet.string());
-        !e.empty()) {
-      err << "error: " << e << "\n";
-      return 3;
-    }
-  }
-  out << "rendered " << frames.size() << " frames of episode " << o.episodes - 1 << " into "
-      << o.frames_dir.string() << " (contact sheet: " << (o.frames_dir / "sheet.png").string()
-      << ")\n";
   return 0;
 }
 

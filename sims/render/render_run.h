@@ -1,5 +1,7 @@
-// `skygraph-run render`: runs a graph headless and draws the last episode as PNG frames and a
-// contact sheet (frames in a row with their times, like the thesis's figures 4.13 and 4.14).
+// `skygraph-run render`: runs a graph headless and draws the last episode (or each listed one) as
+// PNG frames and a contact sheet (frames in a row with their times, like the thesis's figures
+// 4.13 and 4.14). Runs repeat exactly for a seed, so episode K drawn here is episode K of
+// `skygraph-run run` with the same graph, seed and settings.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +18,8 @@ namespace skygraph::render {
 
 struct RenderOptions {
   std::filesystem::path graph_file;
-  long episodes = 1;  // the last one is drawn
+  long episodes = 1;       // episodes run; the last one is drawn unless `draw` lists others
+  std::vector<long> draw;  // episodes (0-based, < episodes) to draw; several go to DIR/episode-K
   double fps = 10;
   std::filesystem::path frames_dir = "frames";
   std::uint64_t seed = 1;

@@ -1,6 +1,7 @@
 // Learning curves of a graph over many seeds: the mean return per window of episodes.
 //   learning_curves GRAPH [--seeds N] [--episodes E] [--windows 0-99,100-199,...]
-//                   [--set NAME=VALUE ...] [--jobs J]
+//                   [--set NAME=VALUE ...] [--jobs J] [--csv FILE]
+// --csv writes every return as seed,episode,return (for bounds of the learning tests).
 // Seeds 1..N run in-process, J at a time, without writing run directories.
 #include <algorithm>
 #include <cstdio>
@@ -45,13 +46,14 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: learning_curves GRAPH [--seeds N] [--episodes E] [--windows a-b,...] "
-                 "[--set NAME=VALUE ...] [--jobs J]\n");
+                 "[--set NAME=VALUE ...] [--jobs J] [--csv FILE]\n");
     return 2;
   }
   const std::string file = argv[1];
   int seeds = 25, jobs = 2;
   long episodes = 1000;
   std::string windows_text = "0-99,100-199,200-299,900-999";
+  std::string csv_path;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string o = argv[i], v = argv[i + 1];
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
     else if (o == "--episodes") episodes = std::max(1L, std::atol(v.c_str()));
     else if (o == "--windows") windows_text = v;
     else if (o == "--jobs") jobs = std::max(1, std::atoi(v.c_str()));
+    else if (o == "--csv") csv_path = v;
     else if (o == "--set" && v.find('=') != std::string::npos)
       sets.emplace_back(v.substr(0, v.find('=')), v.substr(v.find('=') + 1));
     else {
@@ -114,6 +117,19 @@ int main(int argc, char** argv) {
   if (!errors.empty()) {
     for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.c_str());
     return 3;
+  }
+
+  if (!csv_path.empty()) {
+    std::FILE* f = std::fopen(csv_path.c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "learning_curves: cannot write %s\n", csv_path.c_str());
+      return 3;
+    }
+    std::fprintf(f, "seed,episode,return\n");
+    for (size_t s = 0; s < returns.size(); ++s)
+      for (size_t e = 0; e < returns[s].size(); ++e)
+        std::fprintf(f, "%zu,%zu,%.17g\n", s + 1, e, returns[s][e]);
+    std::fclose(f);
   }
 
   std::string set_text;

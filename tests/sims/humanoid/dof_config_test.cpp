@@ -25,11 +25,16 @@ TEST(DoFConfig, ThesisCouplings) {
   const Eigen::MatrixXd C3 = couplingMatrix(dofGroups(3));
   for (int j : {1, 3, 4, 6}) EXPECT_EQ(C3(j, 0), 1.0) << j;
   for (int j : {8, 13}) EXPECT_EQ(C3(j, 1), 1.0) << j;
-  for (int j : {9, 10, 14, 15}) EXPECT_EQ(C3(j, 2), 1.0) << j;
+  // The ankles turn against the knees, so the feet stay parallel to the thighs.
+  for (int j : {9, 14}) EXPECT_EQ(C3(j, 2), 1.0) << j;
+  for (int j : {10, 15}) EXPECT_EQ(C3(j, 2), -1.0) << j;
   EXPECT_EQ(C3.cwiseAbs().sum(), 10.0);
+  // One DoF per leg: hip and ankle with the command, the knee against it.
   const Eigen::MatrixXd C4 = couplingMatrix(dofGroups(4));
-  EXPECT_EQ(C4(8, 2) + C4(9, 2) + C4(10, 2), 3.0);
-  EXPECT_EQ(C4(13, 3) + C4(14, 3) + C4(15, 3), 3.0);
+  for (int j : {8, 10}) EXPECT_EQ(C4(j, 2), 1.0) << j;
+  for (int j : {13, 15}) EXPECT_EQ(C4(j, 3), 1.0) << j;
+  EXPECT_EQ(C4(9, 2), -1.0);
+  EXPECT_EQ(C4(14, 3), -1.0);
   // Mirrored roll joints move with opposite signs.
   const Eigen::MatrixXd C7 = couplingMatrix(dofGroups(7));
   EXPECT_EQ(C7(7, 5), 1.0);

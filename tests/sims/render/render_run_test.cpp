@@ -42,6 +42,36 @@ TEST(RenderRun, DrawsTheLastEpisodeAsFramesAndAContactSheet) {
   EXPECT_NE(out.str().find("contact sheet"), std::string::npos);
 }
 
+TEST(RenderRun, ListedEpisodesEachGetTheirFramesAndSheet) {
+  const fs::path dir = test::freshDir("render-run-listed");
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/humanoid/stand.json";
+  o.frames_dir = dir;
+  o.episodes = 3;
+  o.draw = {0, 2};
+  o.fps = 2;
+  o.width = 80;
+  o.height = 60;
+  std::ostringstream out, err;
+  ASSERT_EQ(renderRun(o, test::registry(), out, err), 0) << err.str();
+  EXPECT_TRUE(isPng(dir / "episode-0" / "sheet.png"));
+  EXPECT_TRUE(isPng(dir / "episode-2" / "frame-00000.png"));
+  EXPECT_FALSE(fs::exists(dir / "episode-1"));
+  EXPECT_NE(out.str().find("frames of episode 2 (return"), std::string::npos) << out.str();
+}
+
+TEST(RenderRun, AnEpisodeBeyondTheRunIsRefused) {
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/humanoid/stand.json";
+  o.episodes = 2;
+  o.draw = {5};
+  std::ostringstream out, err;
+  EXPECT_EQ(renderRun(o, test::registry(), out, err), 2);
+  EXPECT_NE(err.str().find("--draw lists episode 5, but the run has episodes 0 to 1"),
+            std::string::npos)
+      << err.str();
+}
+
 TEST(RenderRun, AGraphWithNothingToDrawIsRefused) {
   const fs::path dir = test::freshDir("render-run-nothing");
   RenderOptions o;
