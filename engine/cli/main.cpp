@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
@@ -26,13 +27,14 @@ const char* kUsage =
     "      graph.json, run.json, episodes.csv, events.jsonl, checkpoints/.\n"
     "  skygraph-run resume DIR [--episodes N]\n"
     "      Continues the run in DIR from its last checkpoint, up to N episodes in all.\n"
-    "  skygraph-run render GRAPH [--episodes N] [--draw K,L,...] [--fps F] [--frames DIR] [--seed S]\n"
-    "                            [--set NAME=VALUE ...]\n"
+    "  skygraph-run render GRAPH [--episodes N] [--draw K,L,...] [--fps F] [--frames DIR]\n"
+    "                            [--sheet-from T] [--seed S] [--set NAME=VALUE ...]\n"
     "      Runs N episodes (default 1) and draws the last one as PNG frames, F per simulated\n"
     "      second (default 10), plus a contact sheet DIR/sheet.png (default DIR: frames).\n"
     "      --draw draws the listed episodes instead (several: DIR/episode-K/); a seed's\n"
     "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
-    "      can be drawn again.\n"
+    "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
+    "      T seconds on instead of frames spread over the episode.\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
@@ -77,6 +79,7 @@ struct Args {
   double fps = 10;
   std::string frames = "frames";
   std::vector<long> draw;
+  double sheet_from = -1;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -137,6 +140,12 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
         r.draw.push_back(n);
       }
       if (r.draw.empty()) return "--draw needs at least one episode number";
+    } else if (name == "--sheet-from") {
+      char* end = nullptr;
+      const double t = std::strtod(value.c_str(), &end);
+      if (value.empty() || *end != '\0' || !(t >= 0) || !std::isfinite(t))
+        return "--sheet-from needs a time in seconds >= 0, not '" + value + "'";
+      r.sheet_from = t;
     } else if (name == "--frames") {
       if (value.empty()) return "--frames needs a directory";
       r.frames = value;
@@ -215,7 +224,8 @@ int main(int argc, char** argv) {
     return startRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "render") {
-    if (auto e = parseArgs(rest, {"--episodes", "--draw", "--fps", "--frames", "--seed", "--set"},
+    if (auto e = parseArgs(rest, {"--episodes", "--draw", "--fps", "--frames", "--sheet-from", "--seed",
+                                  "--set"},
                            args);
         !e.empty())
       return usage(e);
@@ -227,6 +237,7 @@ int main(int argc, char** argv) {
     o.episodes = args.episodes.value_or(
         args.draw.empty() ? 1 : *std::max_element(args.draw.begin(), args.draw.end()) + 1);
     o.fps = args.fps;
+    o.sheet_from = args.sheet_from;
     o.frames_dir = args.frames;
     o.seed = args.seed.value_or(1);
     o.sets = args.sets;

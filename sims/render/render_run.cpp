@@ -21,7 +21,7 @@ namespace {
 
 // Writes one drawn episode's frames and its contact sheet into `dir`; an error text or empty.
 std::string writeEpisode(const std::vector<Image>& frames, const std::vector<double>& times,
-                         int sheet_frames, const fs::path& dir) {
+                         int sheet_frames, double sheet_from, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return "cannot create " + dir.string() + ": " + ec.message();
@@ -30,12 +30,17 @@ std::string writeEpisode(const std::vector<Image>& frames, const std::vector<dou
     name << "frame-" << std::setw(5) << std::setfill('0') << i << ".png";
     if (auto e = writePng(frames[i], (dir / name.str()).string()); !e.empty()) return e;
   }
-  // The sheet: frames spread evenly over the episode, each with its time.
+  // The sheet: frames spread evenly over the episode, or consecutive ones from sheet_from on;
+  // each with its time.
   std::vector<Image> picked;
   std::vector<std::string> labels;
-  const size_t n = std::min(frames.size(), static_cast<size_t>(std::max(1, sheet_frames)));
+  size_t first = 0;
+  if (sheet_from >= 0)
+    while (first + 1 < frames.size() && times[first] + 1e-9 < sheet_from) ++first;
+  const size_t available = frames.size() - first;
+  const size_t n = std::min(available, static_cast<size_t>(std::max(1, sheet_frames)));
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = n == 1 ? 0 : k * (frames.size() - 1) / (n - 1);
+    const size_t i = sheet_from >= 0 ? first + k : (n == 1 ? 0 : k * (frames.size() - 1) / (n - 1));
     picked.push_back(frames[i]);
     std::ostringstream label;
     label << "t = " << std::fixed << std::setprecision(2) << times[i] << " s";
@@ -121,7 +126,7 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
       loop->setSafePointHook(nullptr);
       const fs::path dir =
           drawn.size() == 1 ? o.frames_dir : o.frames_dir / ("episode-" + std::to_string(e));
-      if (auto problem = writeEpisode(frames, times, o.sheet_frames, dir); !problem.empty()) {
+      if (auto problem = writeEpisode(frames, times, o.sheet_frames, o.sheet_from, dir); !problem.empty()) {
         err << "error: " << problem << "\n";
         return 3;
       }

@@ -27,6 +27,9 @@ struct RenderOptions {
   int width = 640;
   int height = 480;
   int sheet_frames = 8;  // frames on the contact sheet, evenly spaced over the episode
+  // When >= 0: the sheet shows consecutive frames from this simulated time on (the thesis's
+  // "snapshots taken in 3-FPS"), instead of frames spread over the whole episode.
+  double sheet_from = -1;
 };
 
 // Exit codes as skygraph-run's: 0 done, 2 bad input, 3 failure while running.

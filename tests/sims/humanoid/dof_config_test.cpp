@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "sims/humanoid/humanoid_model.h"
 
 namespace skygraph::humanoid {
@@ -99,6 +102,46 @@ TEST(DoFConfig, SymmetricCommandGivesSymmetricPose) {
   // The pose moved (the joints are far from zero) and stayed mirrored to well under a mm.
   EXPECT_GT((shapes[4].position - HumanoidModel().shapes()[4].position).norm(), 0.01);
   EXPECT_LT(worst, 1e-3);
+}
+
+// How far (rad) the foot turned against the thigh of the same leg since the standing pose.
+double footAgainstThigh(const HumanoidModel& m, int thigh, int foot) {
+  static const auto stand = HumanoidModel().shapes();
+  const auto now = m.shapes();
+  const auto rel = [](const std::vector<Shape>& s, int a, int b) {
+    return Eigen::Matrix3d(s[static_cast<size_t>(a)].rotation.transpose() *
+                           s[static_cast<size_t>(b)].rotation);
+  };
+  const Eigen::Matrix3d change = rel(stand, thigh, foot).transpose() * rel(now, thigh, foot);
+  return std::acos(std::clamp((change.trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+TEST(DoFConfig, ThreeDofKneeGroupKeepsTheFeetParallelToTheThighs) {
+  // The sign of the ankles in the knee group is right for this model's joint axes: the foot
+  // turns against the thigh by the sum of the knee and ankle angles, so with the ankles against
+  // the knees it keeps its place up to the servos' tracking error, and with the ankles' sign
+  // flipped it turns by twice the bend. Measured at a 0.5 rad bend after 0.5 s: 0.145 rad
+  // (q9 -0.461, q10 0.606, the loaded ankle past its target) against 1.078 rad.
+  for (double sign : {-1.0, 1.0}) {
+    Eigen::MatrixXd C = couplingMatrix(dofGroups(3));
+    C(10, 2) *= sign;
+    C(15, 2) *= sign;
+    HumanoidModel m;
+    m.setTargets(C * Eigen::Vector3d(0.0, 0.0, -0.5));
+    m.step(0.5);
+    ASSERT_FALSE(m.unstable());
+    const Eigen::VectorXd q = m.jointAngles();
+    EXPECT_GT(std::abs(q[9]), 0.3) << "the knees bent";
+    const double left = footAgainstThigh(m, 9, 12), right = footAgainstThigh(m, 14, 17);
+    EXPECT_NEAR(left, std::abs(q[9] + q[10]), 0.01);
+    EXPECT_NEAR(right, std::abs(q[14] + q[15]), 0.01);
+    if (sign > 0) {
+      EXPECT_LT(left, 0.25);
+      EXPECT_LT(right, 0.25);
+    } else {
+      EXPECT_GT(left, 0.8);
+    }
+  }
 }
 
 }  // namespace

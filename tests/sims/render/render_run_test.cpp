@@ -19,6 +19,14 @@ bool isPng(const fs::path& p) {
   return in && std::string(sig, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
+// Width of a PNG from its IHDR chunk.
+unsigned pngWidth(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char b[20] = {};
+  in.read(reinterpret_cast<char*>(b), 20);
+  return (b[16] << 24) | (b[17] << 16) | (b[18] << 8) | b[19];
+}
+
 TEST(RenderRun, DrawsTheLastEpisodeAsFramesAndAContactSheet) {
   const fs::path dir = test::freshDir("render-run");
   RenderOptions o;
@@ -58,6 +66,27 @@ TEST(RenderRun, ListedEpisodesEachGetTheirFramesAndSheet) {
   EXPECT_TRUE(isPng(dir / "episode-2" / "frame-00000.png"));
   EXPECT_FALSE(fs::exists(dir / "episode-1"));
   EXPECT_NE(out.str().find("frames of episode 2 (return"), std::string::npos) << out.str();
+}
+
+TEST(RenderRun, SheetFromATimeShowsConsecutiveFrames) {
+  RenderOptions o;
+  o.graph_file = test::sourceDir() / "graphs/humanoid/stand.json";
+  o.fps = 5;
+  o.width = 80;
+  o.height = 60;
+  std::ostringstream out, err;
+  const fs::path spread_dir = test::freshDir("render-run-spread");
+  o.frames_dir = spread_dir;
+  ASSERT_EQ(renderRun(o, test::registry(), out, err), 0) << err.str();
+  // The 2 s episode has frames at 0, 0.2, ..., 2.0 s: from 1.6 s on there are three.
+  o.frames_dir = test::freshDir("render-run-from");
+  o.sheet_from = 1.6;
+  ASSERT_EQ(renderRun(o, test::registry(), out, err), 0) << err.str();
+  const unsigned spread = pngWidth(spread_dir / "sheet.png");
+  const unsigned from = pngWidth(o.frames_dir / "sheet.png");
+  // A sheet of n frames of width 80 with 2-pixel gaps around them is 82 n + 2 wide.
+  EXPECT_EQ(spread, 82u * 8 + 2);
+  EXPECT_EQ(from, 82u * 3 + 2);
 }
 
 TEST(RenderRun, AnEpisodeBeyondTheRunIsRefused) {
