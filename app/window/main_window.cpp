@@ -125,11 +125,13 @@ void MainWindow::buildDocks() {
     return d;
   };
   palette_ = new Palette(registry_, Palette::Mode::Docked, this);
+  palette_->setMinimumWidth(180);  // node type names stay whole
   dock(tr("Palette"), "palette", palette_, Qt::LeftDockWidgetArea);
   connect(palette_, &Palette::addRequested, view_, &GraphView::addNodeAtCenter);
   inspector_ = new Inspector(doc_, undo_, this);
   dock(tr("Inspector"), "inspector", inspector_, Qt::RightDockWidgetArea);
   problems_ = new QListWidget(this);
+  problems_->setMinimumWidth(240);
   dock(tr("Problems"), "problems", problems_, Qt::BottomDockWidgetArea);
   connect(problems_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
     // Problems name their node as node 'id'; clicking one selects it on the canvas.
@@ -143,6 +145,8 @@ void MainWindow::buildDocks() {
     }
   });
   plot_ = new LearningCurvePlot(this);
+  // Never squeezed below a readable plot by the tall docks on the right.
+  plot_->setMinimumHeight(200);
   dock(tr("Learning curve"), "curve", plot_, Qt::BottomDockWidgetArea);
   probe_plot_ = new ProbePlot(this);
   probe_plot_->setTimeLabel(tr("simulated time (s)"));

@@ -231,7 +231,18 @@ def collect_graph():
     }
 
 
+# Canvas positions: the robot, its DoF reduction and the BFs along the top, the task, the action
+# space and the learner below them, so the dataflow reads left to right in the app.
+LAYOUT = {
+    "loop": (0, 0), "robot": (300, 0), "dof": (600, 0), "bf": (900, 0), "q": (1200, 0),
+    "task": (300, 320), "act": (600, 320), "learner": (900, 320),
+    "random": (300, 320), "dyn": (900, 0),
+}
+
+
 def write(path, g):
+    g["ui"] = {"nodes": {n["id"]: {"x": LAYOUT[n["id"]][0], "y": LAYOUT[n["id"]][1]}
+                         for n in g["nodes"]}}
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
         json.dump(g, f, indent=2)
