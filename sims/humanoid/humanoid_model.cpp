@@ -227,19 +227,25 @@ void HumanoidModel::build() {
                      standing_position_[i].z());
   }
 
-  // Joints are created in the standing pose, which ODE takes as every hinge's zero angle.
+  // Joints are created in the standing pose, every joint angle 0. ODE measures a hinge's angle
+  // in (-pi, pi] and decides its stops on that angle, so a stop near +-pi (the shoulders' 0.99 pi)
+  // fails: pressed past pi, the angle wraps, the other stop seems violated by ~1.5 pi and the
+  // solver snaps the arm around. Each hinge therefore measures from the middle of its range
+  // (ODE angle = joint angle - offset), which puts both stops at least 0.25 pi from the wrap.
   const auto joints = jointSpecs();
   for (int j = 0; j < kJointCount; ++j) {
     const JointSpec& s = joints[j];
+    const double lo = s.lo_pi * kPi, hi = s.hi_pi * kPi;
+    zero_offset_[j] = hi - lo >= 2 * kPi - 1e-9 ? 0.0 : 0.5 * (lo + hi);
     dJointID h = dJointCreateHinge(world_, nullptr);
     dJointAttach(h, bodies_[s.parent], bodies_[s.child]);
     const Eigen::Vector3d a = s.anchor + Eigen::Vector3d(0, 0, kRootHeight);
     dJointSetHingeAnchor(h, a.x(), a.y(), a.z());
     const Eigen::Vector3d ax = axisVector(s.axis);
-    dJointSetHingeAxis(h, ax.x(), ax.y(), ax.z());
+    dJointSetHingeAxisOffset(h, ax.x(), ax.y(), ax.z(), zero_offset_[j]);
     // Hi first keeps ODE from rejecting a lo stop above the default hi.
-    dJointSetHingeParam(h, dParamHiStop, s.hi_pi * kPi);
-    dJointSetHingeParam(h, dParamLoStop, s.lo_pi * kPi);
+    dJointSetHingeParam(h, dParamHiStop, hi - zero_offset_[j]);
+    dJointSetHingeParam(h, dParamLoStop, lo - zero_offset_[j]);
     dJointSetHingeParam(h, dParamFudgeFactor, kStopFudge);
     joints_[j] = h;
   }
@@ -309,7 +315,7 @@ void HumanoidModel::applyJointTorques() {
     if (torque_mode_) {
       tau = options_.clip_direct_torques ? std::clamp(torques_[j], -lim, lim) : torques_[j];
     } else {
-      const double q = dJointGetHingeAngle(joints_[j]);
+      const double q = hingeAngle(j);
       const double dq = dJointGetHingeAngleRate(joints_[j]);
       tau = std::clamp(options_.kp * (targets_[j] - q) - options_.kd * dq, -lim, lim);
     }
@@ -398,8 +404,12 @@ void HumanoidModel::step(double dt_total) {
 
 Eigen::VectorXd HumanoidModel::jointAngles() const {
   Eigen::VectorXd q(kJointCount);
-  for (int j = 0; j < kJointCount; ++j) q[j] = dJointGetHingeAngle(joints_[j]);
+  for (int j = 0; j < kJointCount; ++j) q[j] = hingeAngle(j);
   return q;
+}
+
+double HumanoidModel::hingeAngle(int j) const {
+  return dJointGetHingeAngle(joints_[j]) + zero_offset_[j];
 }
 
 Eigen::VectorXd HumanoidModel::jointVelocities() const {

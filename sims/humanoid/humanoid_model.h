@@ -112,6 +112,10 @@ class HumanoidModel {
   std::array<dxBody*, kLinkCount> bodies_{};
   std::array<dxGeom*, kLinkCount> geoms_{};
   std::array<dxJoint*, kJointCount> joints_{};
+  // ODE's hinge angle is the joint angle minus this, so that the stops sit symmetric about
+  // ODE's zero, far from its wrap at +-pi (see the constructor).
+  std::array<double, kJointCount> zero_offset_{};
+  double hingeAngle(int j) const;
   std::array<Eigen::Vector3d, kLinkCount> standing_position_{};
   std::vector<CollisionPair> pairs_;
   // Scratch for dCollide, reused every step (a dContact is ~200 bytes).

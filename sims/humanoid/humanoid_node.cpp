@@ -10,6 +10,7 @@ namespace skygraph {
 void HumanoidNode::reset() {
   humanoid::HumanoidOptions o;
   o.quick_step_iterations = solver_iterations();
+  o.torque_limit = torque_limit();
   model_ = std::make_unique<humanoid::HumanoidModel>(o);
   placeAtStart();
   publish();

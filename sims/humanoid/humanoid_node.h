@@ -35,6 +35,10 @@ class HumanoidNode final : public Module, public render::SceneSource {
                                 "\"standing\" (crawling, turning) or \"lying\" face down, as the "
                                 "4-DoF crawling task begins (section 4.5.2).",
                                 {.choices = {"standing", "lying"}}};
+  Param<double> torque_limit{this, "torque_limit", 10.5 * 9.8 / 100.0,
+                             "Torque limit of every joint in Nm (thesis: 1.03), for the PD loop "
+                             "and for direct torques alike.",
+                             {.min = 0}};
   Param<int> solver_iterations{this, "solver_iterations", 20,
                                "Iterations of ODE's quick stepper per 0.2 ms step.", {.min = 1}};
 

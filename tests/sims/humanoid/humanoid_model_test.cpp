@@ -159,6 +159,32 @@ TEST(HumanoidModel, JointStopsHold) {
   EXPECT_FALSE(model.unstable());
 }
 
+TEST(HumanoidModel, StopsNearHalfATurnHoldWithoutWrapping) {
+  // The shoulders' pitch stops at 0.99 pi and the shoulder rolls' at -0.99 pi, a hair from where
+  // ODE's hinge angle wraps. Servoed past them for 2 s while the other joints swing, each holds
+  // at its stop and the simulation stays sound (before the hinges measured from the middle of
+  // their ranges, the shoulders wrapped and the solver flung the arms round).
+  HumanoidModel model;
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
+  target[1] = target[4] = 4.0;   // J1, J4: hi 0.99 pi
+  target[2] = -4.0;              // J2: lo -0.99 pi
+  target[5] = 4.0;               // J5: hi 0.99 pi
+  model.setTargets(target);
+  double worst = 0;
+  for (int k = 0; k < 400; ++k) {
+    model.step(0.005);
+    ASSERT_FALSE(model.unstable()) << "t = " << model.time();
+    const Eigen::VectorXd q = model.jointAngles();
+    for (int j : {1, 4, 5}) worst = std::max(worst, q[j] - HumanoidModel::jointRange(j).hi);
+    worst = std::max(worst, HumanoidModel::jointRange(2).lo - q[2]);
+  }
+  const Eigen::VectorXd q = model.jointAngles();
+  for (int j : {1, 4, 5}) EXPECT_NEAR(q[j], HumanoidModel::jointRange(j).hi, 0.05) << j;
+  EXPECT_NEAR(q[2], HumanoidModel::jointRange(2).lo, 0.05);
+  std::printf("stops at +-0.99 pi: worst overshoot %.4f rad\n", worst);
+  EXPECT_LT(worst, 0.1);
+}
+
 TEST(HumanoidModel, PdTracksAReachableTarget) {
   HumanoidModel model;
   Eigen::VectorXd target = Eigen::VectorXd::Zero(kJointCount);
@@ -186,15 +212,15 @@ TEST(HumanoidModel, MirroredRollCommandsGiveAMirroredPose) {
 }
 
 TEST(HumanoidModel, HugeDirectTorqueIsClippedAndNeverReachesNaN) {
-  // Clipped to 1.029 Nm on every joint at once, the lightest links still spin at hundreds of
-  // rad/s and a shoulder can pass its stop (measured: by 0.6 rad after 0.12 s in a -O3 build),
-  // which unstable() reports so that a task can end the episode; the state stays finite.
+  // Clipped to 1.029 Nm on every joint at once, the lightest links spin fast against their stops;
+  // the stops hold (they sit far from ODE's angle wrap) and the state stays finite.
   HumanoidModel model;
   model.setTorques(Eigen::VectorXd::Constant(kJointCount, 1e6));
   for (int i = 0; i < 20; ++i) {
     model.step(0.1);
     ASSERT_TRUE(model.state().allFinite()) << "at t = " << model.time();
   }
+  EXPECT_FALSE(model.unstable());
 }
 
 TEST(HumanoidModel, UnclippedHugeTorqueIsFlaggedWithoutNaN) {

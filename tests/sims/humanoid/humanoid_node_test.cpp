@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/file/graph_file.h"
 #include "engine/run/episode_loop.h"
 #include "tests/support/test_registry.h"
@@ -28,7 +31,8 @@ struct Recorder : GraphListener {
 
 const char* kGraph = R"({"skygraph": 1, "nodes": [
     {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005, "max_time": 1.0}},
-    {"id": "robot", "type": "Humanoid", "params": {"command_mode": "torque"}},
+    {"id": "robot", "type": "Humanoid", "params": {"command_mode": "torque",
+                                                    "torque_limit": %LIMIT%}},
     {"id": "cmd", "type": "TestConstantCommand", "params": {"value": %VALUE%}}],
   "links": [
     {"from": "loop.episode_start", "to": "robot.episode_start"},
@@ -42,6 +46,8 @@ EpisodeResult runOnce(double torque, Recorder& rec, Eigen::VectorXd* state = nul
   reg.add<ConstantCommand>();
   std::string text = kGraph;
   text.replace(text.find("%VALUE%"), 7, std::to_string(torque));
+  // The limit only lets a huge torque through when the test forces one.
+  text.replace(text.find("%LIMIT%"), 7, std::to_string(std::max(1.029, std::abs(torque))));
   LoadResult r = loadGraphText(text, "humanoid.json", ".", reg);
   EXPECT_TRUE(r.ok()) << formatProblems(r.problems);
   r.graph->addListener(&rec);
@@ -64,8 +70,8 @@ TEST(HumanoidNode, NoTorqueForASecondIsAQuietEpisode) {
 }
 
 TEST(HumanoidNode, AnUnstableSimulationEndsTheEpisodeWithAWarningAndNoNaN) {
-  // Every joint driven at full torque at once: the lightest links pass their stops (see
-  // humanoid_model_test), which the node reports and ends the episode on.
+  // Every joint driven with a huge torque (the limit raised to let it through): links spin up
+  // and pass their stops, which the node reports and ends the episode on.
   Recorder rec;
   Eigen::VectorXd s;
   const EpisodeResult e = runOnce(1e6, rec, &s);
