@@ -1,9 +1,9 @@
 // skygraph-run: the headless engine. Runs, resumes and validates graph files, lists node types.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -224,10 +224,9 @@ int main(int argc, char** argv) {
     return startRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "render") {
-    if (auto e = parseArgs(rest, {"--episodes", "--draw", "--fps", "--frames", "--sheet-from", "--seed",
-                                  "--set"},
-                           args);
-        !e.empty())
+    const std::vector<std::string> options = {"--episodes", "--draw", "--fps", "--frames",
+                                              "--sheet-from", "--seed", "--set"};
+    if (auto e = parseArgs(rest, options, args); !e.empty())
       return usage(e);
     if (args.positional.size() != 1) return usage("render needs exactly one GRAPH file");
     render::RenderOptions o;

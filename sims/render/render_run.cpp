@@ -40,7 +40,8 @@ std::string writeEpisode(const std::vector<Image>& frames, const std::vector<dou
   const size_t available = frames.size() - first;
   const size_t n = std::min(available, static_cast<size_t>(std::max(1, sheet_frames)));
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = sheet_from >= 0 ? first + k : (n == 1 ? 0 : k * (frames.size() - 1) / (n - 1));
+    const size_t spread = n == 1 ? 0 : k * (frames.size() - 1) / (n - 1);
+    const size_t i = sheet_from >= 0 ? first + k : spread;
     picked.push_back(frames[i]);
     std::ostringstream label;
     label << "t = " << std::fixed << std::setprecision(2) << times[i] << " s";
@@ -66,8 +67,9 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
   std::set<long> drawn(o.draw.begin(), o.draw.end());
   if (drawn.empty()) drawn.insert(o.episodes - 1);
   if (*drawn.begin() < 0 || *drawn.rbegin() >= o.episodes) {
-    err << "error: render: --draw lists episode " << (*drawn.begin() < 0 ? *drawn.begin() : *drawn.rbegin())
-        << ", but the run has episodes 0 to " << o.episodes - 1 << "\n";
+    const long bad = *drawn.begin() < 0 ? *drawn.begin() : *drawn.rbegin();
+    err << "error: render: --draw lists episode " << bad << ", but the run has episodes 0 to "
+        << o.episodes - 1 << "\n";
     return 2;
   }
   LoadOptions lo;
@@ -126,7 +128,8 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
       loop->setSafePointHook(nullptr);
       const fs::path dir =
           drawn.size() == 1 ? o.frames_dir : o.frames_dir / ("episode-" + std::to_string(e));
-      if (auto problem = writeEpisode(frames, times, o.sheet_frames, o.sheet_from, dir); !problem.empty()) {
+      const std::string problem = writeEpisode(frames, times, o.sheet_frames, o.sheet_from, dir);
+      if (!problem.empty()) {
         err << "error: " << problem << "\n";
         return 3;
       }

@@ -404,7 +404,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "--set needs NAME=VALUE, not 'slip'"},
         BadArgs{"option_without_value",
                 {"run", tutorialGraph(), "--episodes"},
-                "option --episodes needs a value"}),
+                "option --episodes needs a value"},
+        BadArgs{"draw_not_a_list",
+                {"render", tutorialGraph(), "--draw", "3,,x"},
+                "--draw needs episode numbers >= 0 separated by commas, not '3,,x'"},
+        BadArgs{"draw_negative",
+                {"render", tutorialGraph(), "--draw", "-2"},
+                "--draw needs episode numbers >= 0 separated by commas, not '-2'"},
+        BadArgs{"sheet_from_negative",
+                {"render", tutorialGraph(), "--sheet-from", "-1"},
+                "--sheet-from needs a time in seconds >= 0, not '-1'"}),
     [](const ::testing::TestParamInfo<BadArgs>& param_info) {
       return std::string(param_info.param.name);
     });
