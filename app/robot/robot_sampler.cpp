@@ -96,7 +96,7 @@ bool RobotSampler::draw(EpisodeLoop& loop, bool settled) {
     render::Scene scene;
     for (const render::SceneSource* s : sources_) s->appendScene(scene);
     render::Camera camera;
-    camera.distance = 0.9;  // as `skygraph-run render`: the small humanoid fills the frame
+    camera.distance = scene.view_distance;
     f.image = toQImage(renderer_->render(scene, camera));
     // Mesa's rasteriser runs AVX code: without this the simulation's SSE code after a frame
     // pays the transition penalty of vector_state.h until the next vzeroupper.

@@ -34,6 +34,7 @@ void appendHumanoidScene(const humanoid::HumanoidModel& model, render::Scene& sc
   // The camera follows the body at a fixed height, so a crawl stays in the picture.
   const Eigen::VectorXd x = model.state();
   scene.follow = {x[0], x[1], 0.12};
+  scene.view_distance = 0.9;  // the 0.33 m robot fills the frame
   scene.grid_spacing = 0.1;
 }
 

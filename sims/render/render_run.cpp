@@ -119,7 +119,7 @@ int renderRun(const RenderOptions& o, const NodeRegistry& registry, std::ostream
         for (const SceneSource* s : sources) s->appendScene(scene);
         if (scene.shapes.empty()) return;
         Camera cam;
-        cam.distance = 0.9;
+        cam.distance = scene.view_distance;
         frames.push_back(renderer.render(scene, cam));
         times.push_back(t);
       };

@@ -26,6 +26,9 @@ struct Scene {
   double grid_spacing = 0.5;
   // The point the camera follows, usually the robot's base.
   std::array<double, 3> follow{};
+  // How far a camera stands from `follow` to frame what the scene shows (a source that draws a
+  // small robot sets it closer), so every viewer frames a scene alike.
+  double view_distance = 3.0;
 };
 
 // An orbit camera around Scene::follow + look_at_offset.

@@ -104,7 +104,7 @@ double benchRender(int frames) {
   }
   render::Renderer renderer(640, 480);
   render::Camera camera;
-  camera.distance = 0.9;
+  camera.distance = scenes[0].view_distance;
   renderer.render(scenes[0], camera);  // warm-up: textures, first-use costs
   const auto t0 = Clock::now();
   for (int i = 0; i < frames; ++i) renderer.render(scenes[static_cast<size_t>(i) % scenes.size()], camera);

@@ -25,7 +25,7 @@ class RenderInAppTest : public QObject {
     render::Scene scene;
     dynamic_cast<const render::SceneSource&>(*robot).appendScene(scene);
     render::Camera cam;
-    cam.distance = 0.9;
+    cam.distance = scene.view_distance;
     render::Renderer renderer(320, 240);
     const render::Image img = renderer.render(scene, cam);
     QCOMPARE(img.width, 320);

@@ -227,6 +227,19 @@ TEST(EmNGnet, Switched2dWithCommandFits) {
   EXPECT_LT(rmse(r, awayFromSwitch(test, 0.2)), 0.04);
 }
 
+// Three samples at x = 50 with y = 0, far from the data: a unit that takes them holds almost
+// no weight and is deleted.
+EmNGnetData withOutliers(EmNGnetData d) {
+  const Eigen::Index n = d.x.rows();
+  d.x.conservativeResize(n + 3, Eigen::NoChange);
+  d.y.conservativeResize(n + 3, Eigen::NoChange);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    d.x.row(n + i).setConstant(50.0 + 0.01 * static_cast<double>(i));
+    d.y.row(n + i).setZero();
+  }
+  return d;
+}
+
 TEST(EmNGnet, DividesToReachUnitCount) {
   // Four pieces on [-2, 2] but only two initial units.
   const std::vector<double> slope{2.0, -2.0, 2.0, -2.0}, offset{5.0, -1.0, -1.0, 3.0};
@@ -255,13 +268,8 @@ TEST(EmNGnet, DeletesUnitWithAlmostNoData) {
   // which then holds 3 of 3003 samples (< 0.5%). It is deleted and the refill division goes to
   // the four pieces; the swap raises the objective, so it is kept.
   const std::vector<double> slope{2.0, -2.0, 2.0, -2.0}, offset{5.0, -1.0, -1.0, 3.0};
-  EmNGnetData d = piecewise1d(3000, -2.0, 2.0, slope, offset, 0.05, 12);
-  d.x.conservativeResize(3003, Eigen::NoChange);
-  d.y.conservativeResize(3003, Eigen::NoChange);
-  for (int i = 3000; i < 3003; ++i) {
-    d.x(i, 0) = 50.0 + 0.01 * (i - 3000);
-    d.y(i, 0) = 0.0;
-  }
+  const EmNGnetData d =
+      withOutliers(piecewise1d(3000, -2.0, 2.0, slope, offset, 0.05, 12));
   for (unsigned seed : {13u, 14u, 15u}) {
     EmNGnetSpec spec;
     spec.units = 4;
@@ -280,13 +288,8 @@ TEST(EmNGnet, DeletesUnitWithAlmostNoData) {
 TEST(EmNGnet, UselessSwapIsUndone) {
   // Two pieces, three units: after the outlier unit's deletion the refill division does not pay
   // for the outliers' worse fit, so the model from before the swap comes back (measured).
-  EmNGnetData d = piecewise1d(2000, -1.0, 1.0, {-2.0, 3.0}, {0.5, -0.5}, 0.05, 12);
-  d.x.conservativeResize(2003, Eigen::NoChange);
-  d.y.conservativeResize(2003, Eigen::NoChange);
-  for (int i = 2000; i < 2003; ++i) {
-    d.x(i, 0) = 50.0 + 0.01 * (i - 2000);
-    d.y(i, 0) = 0.0;
-  }
+  const EmNGnetData d =
+      withOutliers(piecewise1d(2000, -1.0, 1.0, {-2.0, 3.0}, {0.5, -0.5}, 0.05, 12));
   EmNGnetSpec spec;
   spec.units = 3;
   spec.deletion_threshold = 0.005;
