@@ -18,6 +18,19 @@ if(SKYGRAPH_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# A sanitizer build for CI and bug hunts: -DSKYGRAPH_SANITIZE=address (with UBSan too), or
+# "undefined" alone. Use-after-free shows even where it does not crash.
+set(SKYGRAPH_SANITIZE "" CACHE STRING "Sanitizer build: address or undefined (empty: none)")
+if(SKYGRAPH_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SKYGRAPH_SANITIZE STREQUAL "undefined")
+  add_compile_options(-fsanitize=undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=undefined)
+elseif(NOT SKYGRAPH_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "SKYGRAPH_SANITIZE must be address, undefined or empty, not '${SKYGRAPH_SANITIZE}'")
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)

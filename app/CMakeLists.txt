@@ -6,12 +6,17 @@ add_library(skygraph_app STATIC
   document/graph_document.cpp
   document/commands.cpp
   document/composites.cpp
+  document/graph_params.cpp
+  document/graph_shape.cpp
+  document/preserving_json.cpp
   inspector/inspector.cpp
   run/run_controller.cpp
   run/maze_sampler.cpp
   run/probes.cpp
   window/main_window.cpp
   window/composite_editor.cpp
+  window/start_page.cpp
+  help/node_help.cpp
 )
 file(GLOB app_view_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/canvas/*.cpp
@@ -21,6 +26,8 @@ file(GLOB app_view_sources CONFIGURE_DEPENDS
 target_sources(skygraph_app PRIVATE ${app_view_sources})
 # The engine's Signal::emit() is a method; Qt's `emit` keyword macro would erase it.
 target_compile_definitions(skygraph_app PUBLIC QCUSTOMPLOT_USE_LIBRARY QT_NO_EMIT)
+# Where File > Open and the start page find the shipped graphs when run from the build tree.
+target_compile_definitions(skygraph_app PRIVATE SKYGRAPH_GRAPHS_DIR="${CMAKE_SOURCE_DIR}/graphs")
 target_link_libraries(skygraph_app PUBLIC
   skygraph_nodes Qt6::Widgets Qt6::Svg Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
 

@@ -1,7 +1,8 @@
 // skygraph: the workbench. Draw a graph, run it, watch it learn.
 //   skygraph [GRAPH] [--run-episodes N] [--seed S] [--screenshot FILE.png]
 //            [--screenshot-plot FILE.png] [--screenshot-maze FILE.png]
-//            [--screenshot-robot FILE.png] [--theme light|dark]
+//            [--screenshot-robot FILE.png] [--theme light|dark] [--window-size WxH]
+//            [--presentation] [--start-page]
 // With --run-episodes, the graph runs N episodes flat out; the screenshots are taken when they
 // are done, and then the program exits (0 on success): the scripted mode for docs and tests.
 #include <QApplication>
@@ -37,7 +38,10 @@ int main(int argc, char** argv) {
                                 "Save the robot view's last frame (a graph with a robot only).",
                                 "FILE.png");
   QCommandLineOption theme("theme", "light or dark.", "NAME");
-  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme});
+  QCommandLineOption size("window-size", "The window's size in scripted mode (default 1600x1000).", "WxH");
+  QCommandLineOption presentation("presentation", "Start in presentation mode (fonts for a projector).");
+  QCommandLineOption start_page("start-page", "Show the start page (with --screenshot: its picture).");
+  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme, size, presentation, start_page});
   cli.process(app);
 
   const bool scripted = cli.isSet(episodes) || cli.isSet(shot) || cli.isSet(shot_plot) ||
@@ -48,15 +52,36 @@ int main(int argc, char** argv) {
   skygraph::app::MainWindow window(registry,
                                    {.offer_recovery = !scripted, .restore_settings = !scripted});
   if (cli.isSet(theme)) window.setTheme(cli.value(theme));
-  window.setSeed(cli.value(seed).toInt());
-  window.resize(1600, 1000);
+  if (scripted) {
+    // Pictures for the docs have one size whatever the screen; an interactive window keeps the
+    // size and place of the last session, or fits the screen (MainWindow does that).
+    int w = 1600, h = 1000;
+    if (cli.isSet(size)) {
+      const QStringList wh = cli.value(size).split('x');
+      bool ok_w = false, ok_h = false;
+      if (wh.size() == 2) {
+        w = wh[0].toInt(&ok_w);
+        h = wh[1].toInt(&ok_h);
+      }
+      if (!ok_w || !ok_h || w < 320 || h < 240 || w > 8000 || h > 8000) {
+        std::fprintf(stderr, "skygraph: --window-size needs WxH, e.g. 1280x720\n");
+        return 2;
+      }
+    }
+    window.resize(w, h);
+  }
   window.show();
 
   const QStringList files = cli.positionalArguments();
   if (!files.isEmpty() && !window.openFile(files.front()) && scripted) {
-    std::fprintf(stderr, "skygraph: cannot open %s\n", qPrintable(files.front()));
+    std::fprintf(stderr, "skygraph: cannot open %s: %s\n", qPrintable(files.front()),
+                 qPrintable(window.lastError()));
     return 2;
   }
+  // A seed given here wins over the graph's own "run" section.
+  if (cli.isSet(seed)) window.setSeed(cli.value(seed).toInt());
+  if (cli.isSet(presentation)) window.setPresentation(true);
+  if (cli.isSet(start_page) || (files.isEmpty() && !scripted)) window.showStartPage();
   if (!scripted) return QApplication::exec();
 
   bool ok = false;
@@ -107,7 +132,8 @@ int main(int argc, char** argv) {
       }
     });
   } else {
-    QTimer::singleShot(500, &app, finish);
+    // Long enough for the start page's pictures and a preview's first maze frame.
+    QTimer::singleShot(cli.isSet(start_page) ? 2500 : 800, &app, finish);
   }
   return QApplication::exec();
 }

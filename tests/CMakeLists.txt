@@ -37,4 +37,16 @@ if(SKYGRAPH_BUILD_APP)
       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=/tmp;HOME=${CMAKE_BINARY_DIR}/app-test-home"
       TIMEOUT 300)
   endforeach()
+
+  # Random actions through the real window, replayable by seed (see tests/app/monkey). A few
+  # fixed seeds here; the sanitizer job in .ci/run runs more steps.
+  add_executable(app_monkey ${CMAKE_CURRENT_SOURCE_DIR}/app/monkey/app_monkey.cpp)
+  target_link_libraries(app_monkey PRIVATE skygraph_app Qt6::Test)
+  target_compile_definitions(app_monkey PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  foreach(seed 1 2 3)
+    add_test(NAME app.monkey.seed${seed} COMMAND app_monkey --seed ${seed} --steps 400)
+    set_tests_properties(app.monkey.seed${seed} PROPERTIES
+      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=/tmp;HOME=${CMAKE_BINARY_DIR}/app-test-home"
+      TIMEOUT 600)
+  endforeach()
 endif()

@@ -1,6 +1,8 @@
 #include "app/canvas/canvas_colors.h"
 
 #include <QHash>
+#include <algorithm>
+#include <cmath>
 
 namespace skygraph::app {
 namespace {
@@ -41,6 +43,35 @@ QColor categoryColor(const QString& category) {
   };
   if (auto it = known.find(category); it != known.end()) return *it;
   return QColor::fromHsv(int(stableHash(category) % 360), 150, 210);
+}
+
+namespace {
+
+double luminance(const QColor& c) {
+  auto channel = [](double v) {
+    return v <= 0.03928 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  return 0.2126 * channel(c.redF()) + 0.7152 * channel(c.greenF()) + 0.0722 * channel(c.blueF());
+}
+
+}  // namespace
+
+double contrastRatio(const QColor& a, const QColor& b) {
+  const double la = luminance(a), lb = luminance(b);
+  return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+QColor readableOn(const QColor& color, const QColor& background, double ratio) {
+  if (contrastRatio(color, background) >= ratio) return color;
+  const bool lighten = luminance(background) < 0.18;
+  QColor c = color.toHsl();
+  for (int step = 0; step < 64; ++step) {
+    const int l = std::clamp(c.lightness() + (lighten ? 4 : -4), 0, 255);
+    c.setHsl(c.hslHue(), c.hslSaturation(), l);
+    if (contrastRatio(c, background) >= ratio) return c.toRgb();
+    if (l == 0 || l == 255) break;
+  }
+  return lighten ? QColor(Qt::white) : QColor(Qt::black);
 }
 
 }  // namespace skygraph::app

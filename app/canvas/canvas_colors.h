@@ -13,4 +13,10 @@ QColor typeColor(const QString& type_name);
 // The band at the top of a node, from its type's category.
 QColor categoryColor(const QString& category);
 
+// The WCAG contrast ratio of two colors, from 1 (same) to 21 (black on white).
+double contrastRatio(const QColor& a, const QColor& b);
+// `color` with its lightness moved away from `background` just far enough to reach `ratio`
+// (WCAG asks 4.5 for text), keeping its hue, so that a category keeps its color on either theme.
+QColor readableOn(const QColor& color, const QColor& background, double ratio = 4.5);
+
 }  // namespace skygraph::app

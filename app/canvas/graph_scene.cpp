@@ -5,14 +5,20 @@
 #include <QGraphicsPathItem>
 #include <QGraphicsSceneMouseEvent>
 #include <QKeyEvent>
+#include <QRegularExpression>
 #include <QSet>
+#include <QTimer>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
+#include "app/canvas/auto_layout.h"
 #include "app/canvas/callout_item.h"
 #include "app/canvas/link_item.h"
 #include "app/canvas/node_item.h"
 #include "app/canvas/port_item.h"
 #include "app/document/commands.h"
+#include "engine/core/link_check.h"
 #include "engine/file/graph_file.h"
 
 namespace skygraph::app {
@@ -99,8 +105,10 @@ void GraphScene::onNodeAdded(const QString& id) {
   if (!n || nodes_.contains(id)) return;
   auto* item = new NodeItem(*n, doc_->nodeType(n->type));
   item->setProblems(problems_.value(id));
+  item->setScale(presentation_scale_);
   addItem(item);
   nodes_.insert(id, item);
+  scheduleReroute();
 }
 
 void GraphScene::onNodeRemoved(const QString& id) {
@@ -114,11 +122,13 @@ void GraphScene::onNodeRemoved(const QString& id) {
   if (drag_port_ && drag_port_->node() == item) endLinkDrag();
   press_positions_.remove(id);
   delete item;
+  scheduleReroute();
 }
 
 void GraphScene::onNodeMoved(const QString& id) {
   const DocNode* n = doc_->node(id);
   if (NodeItem* item = nodes_.value(id); item && n) item->setPos(n->pos);
+  scheduleReroute();
 }
 
 void GraphScene::onNodeRenamed(const QString& old_id, const QString& new_id) {
@@ -170,8 +180,10 @@ void GraphScene::onLinkAdded(const DocLink& link) {
   PortItem* to = portFor(link.to, false);
   if (!from || !to) return;
   auto* item = new LinkItem(link, from, to);
+  applyLinkStyle(item);
   addItem(item);
   links_.insert(linkKey(link), item);
+  scheduleReroute();
 }
 
 void GraphScene::onLinkRemoved(const DocLink& link) {
@@ -194,13 +206,17 @@ void GraphScene::syncLinks() {
 void GraphScene::clearItems() {
   endLinkDrag();
   delete callout_;
-  // Links first: they detach from their ports as they go.
-  for (LinkItem* l : links_.values()) delete l;
-  links_.clear();
-  qDeleteAll(nodes_);
-  nodes_.clear();
   hover_port_ = nullptr;
   press_positions_.clear();
+  // Deleting a selected item announces a selection change, and whoever hears it asks for the
+  // selection: the maps must already be empty then, or they would hand out deleted items.
+  QHash<QString, LinkItem*> links;
+  QHash<QString, NodeItem*> nodes;
+  links.swap(links_);
+  nodes.swap(nodes_);
+  // Links first: they detach from their ports as they go.
+  qDeleteAll(links);
+  qDeleteAll(nodes);
 }
 
 void GraphScene::rebuild() {
@@ -242,10 +258,20 @@ void GraphScene::endLinkDrag() {
   hover_port_ = nullptr;
 }
 
-void GraphScene::finishLinkDrag(PortItem* target) {
+void GraphScene::finishLinkDrag(PortItem* target, const QPointF& scene_pos,
+                                const QPoint& screen_pos) {
   PortItem* start = drag_port_;
   endLinkDrag();
-  if (!target || target == start) return;  // let go on empty canvas: nothing happens
+  if (!target) {
+    // On empty canvas the user means "a new node here, linked"; on a node, a miss.
+    const QList<QGraphicsItem*> hit = items(scene_pos);
+    const bool on_node = std::any_of(hit.begin(), hit.end(), [](QGraphicsItem* i) {
+      return i->type() == NodeItem::Type || i->type() == PortItem::Type;
+    });
+    if (!on_node) Q_EMIT linkDroppedOnEmpty(start->label(), scene_pos, screen_pos);
+    return;
+  }
+  if (target == start) return;
   // Drawn either way, stored source first.
   const bool forward = !start->isInput() || target->isInput();
   const DocLink link{(forward ? start : target)->label(), (forward ? target : start)->label()};
@@ -304,7 +330,8 @@ void GraphScene::mouseMoveEvent(QGraphicsSceneMouseEvent* event) {
 
 void GraphScene::mouseReleaseEvent(QGraphicsSceneMouseEvent* event) {
   if (drag_port_) {
-    if (event->button() == Qt::LeftButton) finishLinkDrag(portAt(event->scenePos()));
+    if (event->button() == Qt::LeftButton)
+      finishLinkDrag(portAt(event->scenePos()), event->scenePos(), event->screenPos());
     event->accept();
     return;
   }
@@ -321,6 +348,7 @@ void GraphScene::mouseReleaseEvent(QGraphicsSceneMouseEvent* event) {
   }
   press_positions_.clear();
   if (!ids.isEmpty()) undo_->push(new MoveNodesCommand(doc_, ids, from, to));
+  scheduleReroute();
 }
 
 void GraphScene::mouseDoubleClickEvent(QGraphicsSceneMouseEvent* event) {
@@ -501,7 +529,284 @@ void GraphScene::duplicateSelection() {
 
 void GraphScene::selectAll() {
   for (NodeItem* n : std::as_const(nodes_)) n->setSelected(true);
-  for (LinkItem* l : std::as_const(links_)) l->setSelected(true);
+  for (LinkItem* l : std::as_const(links_))
+    if (l->isVisible()) l->setSelected(true);
+}
+
+
+QStringList GraphScene::find(const QString& text) const {
+  const QString needle = text.trimmed();
+  if (needle.isEmpty()) return {};
+  QStringList by_id, by_type, by_param;
+  for (const DocNode& n : doc_->nodes()) {
+    if (n.id.contains(needle, Qt::CaseInsensitive)) {
+      by_id << n.id;
+      continue;
+    }
+    if (n.type.contains(needle, Qt::CaseInsensitive)) {
+      by_type << n.id;
+      continue;
+    }
+    if (!n.params.is_object()) continue;
+    for (auto it = n.params.begin(); it != n.params.end(); ++it) {
+      // Strings without their quotes, so that "maze" finds "maze.json".
+      const QString value = QString::fromStdString(
+          it->is_string() ? it->get<std::string>() : it->dump());
+      if (value.contains(needle, Qt::CaseInsensitive)) {
+        by_param << n.id;
+        break;
+      }
+    }
+  }
+  return by_id + by_type + by_param;
+}
+
+namespace {
+
+// How well a port of a new node fits the link: its own name, then its own value type, then
+// anything the rule accepts (a trigger slot takes every signal).
+int fitRank(const PortSpec& candidate, const PortSpec& dragged) {
+  if (candidate.name == dragged.name) return 0;
+  if (candidate.type == dragged.type) return 1;
+  return 2;
+}
+
+}  // namespace
+
+QString GraphScene::acceptingPort(const QString& type, const QString& port_label) const {
+  QString node_id, port_name;
+  if (!splitLabel(port_label, node_id, port_name)) return {};
+  const DocNode* n = doc_->node(node_id);
+  const NodeType* own = n ? doc_->nodeType(n->type) : nullptr;
+  const PortSpec* dragged = own ? own->port(port_name.toStdString()) : nullptr;
+  const NodeType* t = doc_->nodeType(type);
+  if (!dragged || !t) return {};
+  const bool dragged_is_source =
+      dragged->kind == PortKind::DataOut || dragged->kind == PortKind::EventOut;
+  int existing = 0;
+  for (const DocLink& l : doc_->links()) existing += l.to == port_label;
+  const std::string fresh = "new.";
+  const PortSpec* best = nullptr;
+  int best_rank = 3;
+  for (const PortSpec& s : t->ports) {
+    const std::string other = fresh + s.name;
+    const bool ok = dragged_is_source
+                        ? !skygraph::checkLink({port_label.toStdString(), dragged, 0},
+                                               {other, &s, 0})
+                        : !skygraph::checkLink({other, &s, 0},
+                                               {port_label.toStdString(), dragged, existing});
+    if (!ok) continue;
+    if (const int r = fitRank(s, *dragged); r < best_rank) {
+      best = &s;
+      best_rank = r;
+    }
+  }
+  return best ? QString::fromStdString(best->name) : QString();
+}
+
+QStringList GraphScene::typesAccepting(const QString& port_label) const {
+  QStringList out;
+  for (const NodeType& t : doc_->registry().all()) {
+    const QString name = QString::fromStdString(t.info.name);
+    if (!acceptingPort(name, port_label).isEmpty()) out << name;
+  }
+  for (const QString& c : doc_->compositeNames())
+    if (!out.contains(c) && !acceptingPort(c, port_label).isEmpty()) out << c;
+  return out;
+}
+
+QString GraphScene::addLinkedNode(const QString& type, const QString& port_label,
+                                  const QPointF& at) {
+  const QString port = acceptingPort(type, port_label);
+  if (port.isEmpty()) return {};
+  DocNode n;
+  n.id = doc_->freshId(type.toLower());
+  n.type = type;
+  // A probe of the node, never shown, tells where its port sits, so that the port lands where
+  // the link was let go.
+  NodeItem probe(n, doc_->nodeType(type));
+  probe.setScale(presentation_scale_);
+  PortItem* p = probe.port(port);
+  n.pos = at - (p ? p->pos() * presentation_scale_ : QPointF());
+  n.pos = QPointF(std::round(n.pos.x()), std::round(n.pos.y()));
+  const bool new_is_target = p && p->isInput();
+  const DocLink link = new_is_target ? DocLink{port_label, n.id + '.' + port}
+                                     : DocLink{n.id + '.' + port, port_label};
+  undo_->push(new AddItemsCommand(doc_, {n}, {link}, tr("Add %1 linked to %2").arg(n.id, port_label)));
+  clearSelection();
+  if (NodeItem* item = nodes_.value(n.id)) item->setSelected(true);
+  return n.id;
+}
+
+QString GraphScene::renameNode(const QString& id, const QString& new_id) {
+  const QString name = new_id.trimmed();
+  if (!doc_->node(id)) return tr("There is no node '%1'.").arg(id);
+  if (name == id) return {};
+  if (name.isEmpty()) return tr("A node needs an id.");
+  // Links name ports "node.port" and split at the last dot; spaces would not survive a file.
+  static const QRegularExpression allowed("^[A-Za-z_][A-Za-z0-9_/\\-]*$");
+  if (!allowed.match(name).hasMatch())
+    return tr("An id starts with a letter and holds letters, digits, '_', '-' or '/'.");
+  if (doc_->node(name)) return tr("'%1' is taken.").arg(name);
+  undo_->push(new RenameNodeCommand(doc_, id, name));
+  return {};
+}
+
+void GraphScene::disconnectPort(const QString& port_label) {
+  std::vector<DocLink> links;
+  for (const DocLink& l : doc_->links())
+    if (l.from == port_label || l.to == port_label) links.push_back(l);
+  if (links.empty()) return;
+  auto* cmd = new RemoveItemsCommand(doc_, {}, links);
+  cmd->setText(tr("Disconnect %1").arg(port_label));
+  undo_->push(cmd);
+}
+
+QRectF GraphScene::nodeRect(const QString& id) const {
+  NodeItem* n = nodes_.value(id);
+  return n ? n->mapRectToScene(n->card()) : QRectF();
+}
+
+void GraphScene::pushMoves(const QHash<QString, QPointF>& to, const QString& text) {
+  QStringList ids;
+  std::vector<QPointF> from, dest;
+  for (const DocNode& n : doc_->nodes()) {
+    auto it = to.find(n.id);
+    if (it == to.end() || n.pos == *it) continue;
+    ids << n.id;
+    from.push_back(n.pos);
+    dest.push_back(*it);
+  }
+  if (ids.isEmpty()) return;
+  // In a macro of its own: a bare move would merge with the next move of the same nodes, and
+  // one undo would then take back both.
+  undo_->beginMacro(text);
+  undo_->push(new MoveNodesCommand(doc_, ids, from, dest));
+  undo_->endMacro();
+}
+
+void GraphScene::autoLayout() {
+  const std::vector<DocNode>& nodes = doc_->nodes();
+  if (nodes.empty()) return;
+  QHash<QString, int> index;
+  std::vector<QSizeF> sizes;
+  QPointF corner(std::numeric_limits<qreal>::max(), std::numeric_limits<qreal>::max());
+  for (const DocNode& n : nodes) {
+    index.insert(n.id, int(sizes.size()));
+    const QRectF r = nodeRect(n.id);
+    sizes.push_back(r.isValid() ? r.size() : QSizeF(150, 80));
+    corner.setX(std::min(corner.x(), n.pos.x()));
+    corner.setY(std::min(corner.y(), n.pos.y()));
+  }
+  std::vector<LayoutEdge> edges;
+  for (const DocLink& l : doc_->links()) {
+    const QString a = nodeOf(l.from), b = nodeOf(l.to);
+    if (!index.contains(a) || !index.contains(b)) continue;
+    PortItem* pa = portItem(l.from);
+    PortItem* pb = portItem(l.to);
+    LayoutEdge e;
+    e.from = index[a];
+    e.to = index[b];
+    e.data = !(pa && pa->isEvent());
+    e.from_y = pa ? pa->pos().y() * presentation_scale_ : 0;
+    e.to_y = pb ? pb->pos().y() * presentation_scale_ : 0;
+    edges.push_back(e);
+  }
+  LayoutOptions options;
+  options.column_gap *= presentation_scale_;
+  options.row_gap *= presentation_scale_;
+  const std::vector<QPointF> at = layeredLayout(sizes, edges, options);
+  QHash<QString, QPointF> to;
+  for (const DocNode& n : nodes) to.insert(n.id, at[index[n.id]] + corner);
+  pushMoves(to, tr("Auto-layout"));
+}
+
+void GraphScene::alignSelection(Align how) {
+  const QStringList ids = selectedNodeIds();
+  if (ids.size() < 2) return;
+  QRectF all;
+  for (const QString& id : ids) all |= nodeRect(id);
+  QHash<QString, QPointF> to;
+  for (const QString& id : ids) {
+    const QRectF r = nodeRect(id);
+    QPointF d;
+    switch (how) {
+      case Align::Left: d.setX(all.left() - r.left()); break;
+      case Align::Right: d.setX(all.right() - r.right()); break;
+      case Align::Top: d.setY(all.top() - r.top()); break;
+      case Align::Bottom: d.setY(all.bottom() - r.bottom()); break;
+      case Align::HorizontalCenter: d.setX(all.center().x() - r.center().x()); break;
+      case Align::VerticalCenter: d.setY(all.center().y() - r.center().y()); break;
+    }
+    const QPointF p = doc_->node(id)->pos + d;
+    to.insert(id, QPointF(std::round(p.x()), std::round(p.y())));
+  }
+  pushMoves(to, tr("Align %n node(s)", nullptr, int(ids.size())));
+}
+
+void GraphScene::distributeSelection(Qt::Orientation orientation) {
+  QStringList ids = selectedNodeIds();
+  if (ids.size() < 3) return;
+  const bool h = orientation == Qt::Horizontal;
+  std::stable_sort(ids.begin(), ids.end(), [&](const QString& a, const QString& b) {
+    return h ? nodeRect(a).left() < nodeRect(b).left() : nodeRect(a).top() < nodeRect(b).top();
+  });
+  qreal total = 0;
+  for (const QString& id : ids) total += h ? nodeRect(id).width() : nodeRect(id).height();
+  const QRectF first = nodeRect(ids.front()), last = nodeRect(ids.back());
+  const qreal span = h ? last.right() - first.left() : last.bottom() - first.top();
+  const qreal gap = (span - total) / (ids.size() - 1);
+  QHash<QString, QPointF> to;
+  qreal cursor = h ? first.left() : first.top();
+  for (const QString& id : ids) {
+    const QRectF r = nodeRect(id);
+    QPointF p = doc_->node(id)->pos;
+    if (h)
+      p.setX(std::round(p.x() + cursor - r.left()));
+    else
+      p.setY(std::round(p.y() + cursor - r.top()));
+    to.insert(id, p);
+    cursor += (h ? r.width() : r.height()) + gap;
+  }
+  pushMoves(to, tr("Distribute %n node(s)", nullptr, int(ids.size())));
+}
+
+void GraphScene::applyLinkStyle(LinkItem* item) const {
+  const bool event = item->from()->isEvent();
+  item->setVisible(!(event && event_links_ == EventLinks::Hide));
+  item->setFaded(event && event_links_ == EventLinks::Fade);
+}
+
+void GraphScene::setEventLinks(EventLinks mode) {
+  event_links_ = mode;
+  for (LinkItem* l : std::as_const(links_)) {
+    applyLinkStyle(l);
+    // A hidden link cannot be seen, so it must not be deleted with the selection either.
+    if (!l->isVisible()) l->setSelected(false);
+  }
+}
+
+void GraphScene::setPresentationScale(double scale) {
+  scale = std::clamp(scale, 0.5, 3.0);
+  if (std::abs(scale - presentation_scale_) < 1e-9) return;
+  presentation_scale_ = scale;
+  for (NodeItem* n : std::as_const(nodes_)) {
+    n->setScale(scale);
+    n->updateLinks();
+  }
+  rerouteLinks();
+}
+
+void GraphScene::scheduleReroute() {
+  if (reroute_pending_) return;
+  reroute_pending_ = true;
+  // After the event loop turns: a paste of fifty nodes routes once, not fifty times.
+  QTimer::singleShot(0, this, [this] { rerouteLinks(); });
+}
+
+void GraphScene::rerouteLinks() {
+  reroute_pending_ = false;
+  for (LinkItem* l : std::as_const(links_)) l->updatePath();
 }
 
 }  // namespace skygraph::app

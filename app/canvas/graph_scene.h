@@ -52,6 +52,38 @@ class GraphScene : public QGraphicsScene {
   // one undo step, and selects them. Returns the new ids (empty if the text is no fragment).
   QStringList pasteJson(const QString& text, const QPointF& offset);
 
+  // The nodes whose id, type or a parameter value contains `text` (case-insensitive), ids
+  // first, then types, then parameters, each in document order.
+  QStringList find(const QString& text) const;
+
+  // The node types that have a port that could take a link drawn from `port_label` (a node
+  // of that type added fresh, checked by the engine's link rule), in registry order, then the
+  // document's composites; and which port of `type` that would be.
+  QStringList typesAccepting(const QString& port_label) const;
+  QString acceptingPort(const QString& type, const QString& port_label) const;
+  // A node of `type` whose accepting port sits at `at`, linked to `port_label`: one undo step.
+  // Returns the new id, empty if the type cannot take the link.
+  QString addLinkedNode(const QString& type, const QString& port_label, const QPointF& at);
+
+  // Renames a node as one undo step; returns why not, or empty.
+  QString renameNode(const QString& id, const QString& new_id);
+  // Removes every link of a port ("node.port") as one undo step.
+  void disconnectPort(const QString& port_label);
+
+  enum class Align { Left, Right, Top, Bottom, HorizontalCenter, VerticalCenter };
+  enum class EventLinks { Show, Fade, Hide };
+  void setEventLinks(EventLinks mode);
+  EventLinks eventLinks() const { return event_links_; }
+
+  // Node fonts and ports are drawn this much larger (presentation mode); positions stay.
+  void setPresentationScale(double scale);
+  double presentationScale() const { return presentation_scale_; }
+  // A node's card in scene coordinates, without its shadow and selection halo.
+  QRectF nodeRect(const QString& id) const;
+
+  // Routes every link anew around the nodes; runs by itself after edits (coalesced).
+  void rerouteLinks();
+
  public slots:
   // A node of `type` with its top-left corner at `pos`, id from the type's name; returns the id.
   QString addNode(const QString& type, const QPointF& pos);
@@ -61,6 +93,11 @@ class GraphScene : public QGraphicsScene {
   void paste();
   void duplicateSelection();
   void selectAll();
+  // Lays out the whole graph (auto_layout.h) as one undo step, keeping its top-left corner.
+  void autoLayout();
+  void alignSelection(Align how);
+  // Equal gaps between the selected nodes, the outermost two staying where they are.
+  void distributeSelection(Qt::Orientation orientation);
 
  signals:
   // A link the user drew was refused; the reason also shows beside the port for a while.
@@ -68,6 +105,10 @@ class GraphScene : public QGraphicsScene {
   // A double-click on empty canvas: the view answers with the quick-add palette.
   void quickAddRequested(const QPointF& scene_pos, const QPoint& screen_pos);
   void nodeDoubleClicked(const QString& id);
+  // A link was drawn from `port_label` and let go on empty canvas: the view offers the types
+  // that can take it there.
+  void linkDroppedOnEmpty(const QString& port_label, const QPointF& scene_pos,
+                          const QPoint& screen_pos);
 
  protected:
   void mousePressEvent(QGraphicsSceneMouseEvent* event) override;
@@ -93,7 +134,10 @@ class GraphScene : public QGraphicsScene {
   PortItem* portAt(const QPointF& scene_pos) const;
   void startLinkDrag(PortItem* port);
   void endLinkDrag();
-  void finishLinkDrag(PortItem* target);
+  void finishLinkDrag(PortItem* target, const QPointF& scene_pos, const QPoint& screen_pos);
+  void scheduleReroute();
+  void applyLinkStyle(LinkItem* item) const;
+  void pushMoves(const QHash<QString, QPointF>& to, const QString& text);
   void refuse(const QString& reason, PortItem* at);
 
   GraphDocument* doc_;
@@ -107,6 +151,10 @@ class GraphScene : public QGraphicsScene {
   QGraphicsPathItem* draft_ = nullptr;
   PortItem* hover_port_ = nullptr;
   QHash<QString, QPointF> press_positions_;  // of the selected nodes, to tell a move
+
+  EventLinks event_links_ = EventLinks::Show;
+  double presentation_scale_ = 1.0;
+  bool reroute_pending_ = false;
 
   QString last_paste_text_;
   int paste_count_ = 0;

@@ -1,14 +1,31 @@
 #include "app/canvas/graph_view.h"
 
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QClipboard>
+#include <QContextMenuEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QImage>
+#include <QInputDialog>
 #include <QKeyEvent>
+#include <QMenu>
+#include <QMimeData>
+#include <QPainter>
 #include <QScrollBar>
+#include <QSvgGenerator>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 
+#include "app/canvas/canvas_colors.h"
 #include "app/canvas/graph_scene.h"
+#include "app/canvas/link_item.h"
 #include "app/canvas/minimap.h"
 #include "app/canvas/node_item.h"
+#include "app/canvas/port_item.h"
+#include "app/document/commands.h"
 
 namespace skygraph::app {
 namespace {
@@ -18,6 +35,12 @@ constexpr qreal kGrid = 20;
 constexpr int kGridMajorEvery = 5;
 const QSize kMinimapSize(200, 130);
 constexpr int kMinimapMargin = 10;
+// Tried in turn until the minimap covers no node: full size, then smaller.
+constexpr double kMinimapShrink[] = {1.0, 0.75, 0.5};
+constexpr qreal kExportMargin = 30;
+constexpr double kPresentationScale = 1.5;
+// Where a dropped type's node goes relative to the drop point: the cursor on its title.
+const QPointF kDropGrab(24, 14);
 
 }  // namespace
 
@@ -45,7 +68,106 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
     updateMinimap();
   });
   connect(scene_, &GraphScene::quickAddRequested, this, &GraphView::openQuickAdd);
+  connect(scene_, &GraphScene::linkDroppedOnEmpty, this, &GraphView::openLinkedQuickAdd);
+  // The empty-canvas hint comes and goes with the first node.
+  GraphDocument* doc = scene_->document();
+  for (auto signal : {&GraphDocument::nodeAdded, &GraphDocument::nodeRemoved})
+    connect(doc, signal, viewport(), [this] { viewport()->update(); });
+  connect(doc, &GraphDocument::reset, viewport(), [this] { viewport()->update(); });
+  setAcceptDrops(true);
+  createActions();
   updateSceneRect();
+}
+
+void GraphView::createActions() {
+  auto make = [this](const QString& text, const QKeySequence& keys, auto slot) {
+    auto* a = new QAction(text, this);
+    a->setShortcut(keys);
+    connect(a, &QAction::triggered, this, slot);
+    return a;
+  };
+  using A = GraphScene::Align;
+  arrange_actions_ = {
+      make(tr("Auto-&Layout"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_L),
+           [this] { scene_->autoLayout(); }),
+      make(tr("Align &Left"), QKeySequence(Qt::ALT | Qt::SHIFT | Qt::Key_Left),
+           [this] { scene_->alignSelection(A::Left); }),
+      make(tr("Align &Right"), QKeySequence(Qt::ALT | Qt::SHIFT | Qt::Key_Right),
+           [this] { scene_->alignSelection(A::Right); }),
+      make(tr("Align &Top"), QKeySequence(Qt::ALT | Qt::SHIFT | Qt::Key_Up),
+           [this] { scene_->alignSelection(A::Top); }),
+      make(tr("Align &Bottom"), QKeySequence(Qt::ALT | Qt::SHIFT | Qt::Key_Down),
+           [this] { scene_->alignSelection(A::Bottom); }),
+      make(tr("Align &Centers Vertically"), QKeySequence(),
+           [this] { scene_->alignSelection(A::HorizontalCenter); }),
+      make(tr("Align Centers &Horizontally"), QKeySequence(),
+           [this] { scene_->alignSelection(A::VerticalCenter); }),
+      make(tr("Distribute Hori&zontally"), QKeySequence(),
+           [this] { scene_->distributeSelection(Qt::Horizontal); }),
+      make(tr("Distribute &Vertically"), QKeySequence(),
+           [this] { scene_->distributeSelection(Qt::Vertical); }),
+  };
+  arrange_actions_[0]->setObjectName("autoLayout");
+  const char* names[] = {"alignLeft",          "alignRight",          "alignTop",
+                         "alignBottom",        "alignCentersVertically", "alignCentersHorizontally",
+                         "distributeHorizontally", "distributeVertically"};
+  for (int i = 0; i < 8; ++i) arrange_actions_[i + 1]->setObjectName(names[i]);
+
+  minimap_action_ = new QAction(tr("&Minimap"), this);
+  minimap_action_->setObjectName("showMinimap");
+  minimap_action_->setCheckable(true);
+  minimap_action_->setChecked(true);
+  minimap_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_M));
+  connect(minimap_action_, &QAction::toggled, this, &GraphView::setMinimapEnabled);
+
+  auto* group = new QActionGroup(this);
+  using E = GraphScene::EventLinks;
+  auto event_mode = [&](const QString& text, const char* name, E mode) {
+    auto* a = new QAction(text, group);
+    a->setObjectName(name);
+    a->setCheckable(true);
+    a->setChecked(mode == scene_->eventLinks());
+    connect(a, &QAction::triggered, this, [this, mode] { scene_->setEventLinks(mode); });
+    return a;
+  };
+  QAction* show_events = event_mode(tr("Show &Event Links"), "showEventLinks", E::Show);
+  QAction* fade_events = event_mode(tr("&Fade Event Links"), "fadeEventLinks", E::Fade);
+  QAction* hide_events = event_mode(tr("&Hide Event Links"), "hideEventLinks", E::Hide);
+
+  presentation_action_ = new QAction(tr("&Presentation Mode"), this);
+  presentation_action_->setObjectName("presentationMode");
+  presentation_action_->setCheckable(true);
+  presentation_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+  connect(presentation_action_, &QAction::toggled, this,
+          [this](bool on) { setPresentationScale(on ? kPresentationScale : 1.0); });
+  view_actions_ = {minimap_action_, show_events, fade_events, hide_events, presentation_action_};
+}
+
+QList<QAction*> GraphView::arrangeActions() const {
+  return arrange_actions_;
+}
+
+QList<QAction*> GraphView::viewActions() const {
+  return view_actions_;
+}
+
+double GraphView::presentationScale() const {
+  return scene_->presentationScale();
+}
+
+void GraphView::setPresentationScale(double scale) {
+  scene_->setPresentationScale(scale);
+  if (presentation_action_) {
+    const QSignalBlocker block(presentation_action_);
+    presentation_action_->setChecked(scene_->presentationScale() > 1.0);
+  }
+  updateMinimap();
+}
+
+void GraphView::setMinimapEnabled(bool on) {
+  minimap_enabled_ = on;
+  if (minimap_action_ && minimap_action_->isChecked() != on) minimap_action_->setChecked(on);
+  updateMinimap();
 }
 
 void GraphView::setComposites(const std::vector<Palette::Composite>& composites) {
@@ -64,9 +186,35 @@ void GraphView::updateSceneRect() {
 void GraphView::updateMinimap() {
   const QRectF items = scene_->itemsBoundingRect();
   const QRectF visible = mapToScene(viewport()->rect()).boundingRect();
-  const bool show = !items.isEmpty() && !visible.contains(items);
-  minimap_->move(width() - minimap_->width() - kMinimapMargin,
-                 height() - minimap_->height() - kMinimapMargin);
+  bool show = minimap_enabled_ && !items.isEmpty() && !visible.contains(items);
+  if (show) {
+    // The first corner, at the largest size, where no node is under it: a map that hides the
+    // node being worked on is worse than none, so with no such place it stays hidden.
+    show = false;
+    const QRect area = viewport()->geometry();
+    for (double shrink : kMinimapShrink) {
+      const QSize size = (QSizeF(kMinimapSize) * shrink).toSize();
+      const QPoint corners[] = {
+          {area.right() - size.width() - kMinimapMargin, area.bottom() - size.height() - kMinimapMargin},
+          {area.left() + kMinimapMargin, area.bottom() - size.height() - kMinimapMargin},
+          {area.right() - size.width() - kMinimapMargin, area.top() + kMinimapMargin},
+          {area.left() + kMinimapMargin, area.top() + kMinimapMargin},
+      };
+      for (const QPoint& at : corners) {
+        const QRect r(at, size);
+        const QRect in_viewport = r.translated(-area.topLeft()).adjusted(-4, -4, 4, 4);
+        const QList<QGraphicsItem*> under = QGraphicsView::items(in_viewport, Qt::IntersectsItemBoundingRect);
+        const bool covers = std::any_of(under.begin(), under.end(), [](QGraphicsItem* i) {
+          return i->type() == NodeItem::Type;
+        });
+        if (covers) continue;
+        minimap_->setGeometry(r);
+        show = true;
+        break;
+      }
+      if (show) break;
+    }
+  }
   minimap_->setVisible(show);
   if (show) minimap_->update();
 }
@@ -104,10 +252,21 @@ void GraphView::fitAll() {
   const qreal fit =
       std::min(viewport()->width() / target.width(), viewport()->height() / target.height());
   // A small graph is shown at its natural size, not blown up.
-  setTransform(
-      QTransform::fromScale(std::clamp(fit, kMinZoom, 1.0), std::clamp(fit, kMinZoom, 1.0)));
+  qreal z = std::clamp(fit, kMinZoom, 1.0);
+  // Presenting, the text must stay readable: rather than shrink it further, show the start of
+  // the data flow (the left) and let the audience be walked through the rest.
+  const double scale = scene_->presentationScale();
+  if (scale > 1.0) {
+    const double text_px = NodeItem::kSmallestTextPoints * logicalDpiY() / 72.0 * scale;
+    z = std::max(z, std::min(kMinLabelPixels / text_px, kMaxZoom));
+  }
+  setTransform(QTransform::fromScale(z, z));
   updateSceneRect();
-  centerOn(target.center());
+  QPointF center = target.center();
+  const QSizeF shown(viewport()->width() / z, viewport()->height() / z);
+  if (shown.width() < target.width()) center.setX(target.left() + shown.width() / 2);
+  if (shown.height() < target.height()) center.setY(target.top() + shown.height() / 2);
+  centerOn(center);
   updateMinimap();
 }
 
@@ -123,6 +282,17 @@ QString GraphView::addNodeAtCenter(const QString& type) {
   return scene_->addNode(type, at);
 }
 
+void GraphView::openLinkedQuickAdd(const QString& port_label, const QPointF& scene_pos,
+                                   const QPoint& screen_pos) {
+  if (quick_add_) quick_add_->close();
+  quick_add_ = Palette::popup(scene_->document()->registry(), composites_, screen_pos, this);
+  quick_add_->restrictTo(scene_->typesAccepting(port_label),
+                         tr("Node types that can link to %1").arg(port_label));
+  connect(quick_add_, &Palette::addRequested, this, [this, port_label, scene_pos](const QString& type) {
+    scene_->addLinkedNode(type, port_label, scene_pos);
+  });
+}
+
 void GraphView::openQuickAdd(const QPointF& scene_pos, const QPoint& screen_pos) {
   if (quick_add_) quick_add_->close();
   quick_add_ = Palette::popup(scene_->document()->registry(), composites_, screen_pos, this);
@@ -131,6 +301,15 @@ void GraphView::openQuickAdd(const QPointF& scene_pos, const QPoint& screen_pos)
 }
 
 bool GraphView::event(QEvent* event) {
+  // F1 and F2 act on the selected node even where the window binds them to something else.
+  if (event->type() == QEvent::ShortcutOverride) {
+    auto* key = static_cast<QKeyEvent*>(event);
+    if ((key->key() == Qt::Key_F1 || key->key() == Qt::Key_F2) && !scene_->focusItem() &&
+        !selectedSingleNode().isEmpty()) {
+      event->accept();
+      return true;
+    }
+  }
   // Tab would move the keyboard focus away; on the canvas it opens the quick-add palette.
   if (event->type() == QEvent::KeyPress) {
     auto* key = static_cast<QKeyEvent*>(event);
@@ -144,10 +323,36 @@ bool GraphView::event(QEvent* event) {
   return QGraphicsView::event(event);
 }
 
+QColor GraphView::canvasColor() const {
+  const bool dark = palette().color(QPalette::Window).lightness() < 128;
+  return dark ? QColor(38, 40, 44) : QColor(245, 246, 248);
+}
+
+QString GraphView::emptyHint() {
+  return tr("Drag a node type from the palette, press Tab to search,\n"
+            "or open a shipped graph (File > Open)");
+}
+
+void GraphView::drawForeground(QPainter* painter, const QRectF& rect) {
+  QGraphicsView::drawForeground(painter, rect);
+  if (!scene_->document()->nodes().empty()) return;
+  // In the viewport's own coordinates, so that the hint is the same size at any zoom.
+  painter->save();
+  painter->resetTransform();
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * 1.25);
+  painter->setFont(f);
+  const QColor bg = canvasColor();
+  painter->setPen(readableOn(bg.lightness() < 128 ? QColor(170, 172, 180) : QColor(110, 112, 120), bg));
+  painter->drawText(viewport()->rect().adjusted(20, 20, -20, -20),
+                    Qt::AlignCenter | Qt::TextWordWrap, emptyHint());
+  painter->restore();
+}
+
 void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
   // Follows the application's theme; the nodes stay light cards on either.
   const bool dark = palette().color(QPalette::Window).lightness() < 128;
-  painter->fillRect(rect, dark ? QColor(38, 40, 44) : QColor(245, 246, 248));
+  painter->fillRect(rect, canvasColor());
   const qreal z = zoom();
   // Fine lines only where they are far enough apart to read as a grid, not a grey wash.
   const bool minor = kGrid * z >= 8;
@@ -217,6 +422,19 @@ void GraphView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void GraphView::keyPressEvent(QKeyEvent* event) {
+  if (!scene_->focusItem() && event->modifiers() == Qt::NoModifier) {
+    if (event->key() == Qt::Key_F1) {
+      if (const QString id = selectedSingleNode(); !id.isEmpty()) {
+        Q_EMIT helpRequested(scene_->document()->node(id)->type);
+        event->accept();
+        return;
+      }
+    } else if (event->key() == Qt::Key_F2 && !selectedSingleNode().isEmpty()) {
+      renameSelected();
+      event->accept();
+      return;
+    }
+  }
   if (event->key() == Qt::Key_Space && !scene_->focusItem()) {
     if (!event->isAutoRepeat()) {
       space_held_ = true;
@@ -264,6 +482,217 @@ void GraphView::resizeEvent(QResizeEvent* event) {
 void GraphView::scrollContentsBy(int dx, int dy) {
   QGraphicsView::scrollContentsBy(dx, dy);
   updateMinimap();
+}
+
+
+QString GraphView::selectedSingleNode() const {
+  const QStringList ids = scene_->selectedNodeIds();
+  return ids.size() == 1 ? ids.front() : QString();
+}
+
+void GraphView::renameSelected() {
+  if (const QString id = selectedSingleNode(); !id.isEmpty()) askRename(id, {});
+}
+
+void GraphView::askRename(const QString& id, const QString& problem) {
+  if (rename_dialog_) rename_dialog_->close();
+  // Not exec(): a nested event loop under a canvas that the document can change from
+  // elsewhere (a run, an undo from the menu) is asking for trouble.
+  auto* dialog = new QInputDialog(this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->setWindowTitle(tr("Rename Node"));
+  dialog->setLabelText(problem.isEmpty() ? tr("New id for '%1':").arg(id)
+                                         : problem + "\n" + tr("New id for '%1':").arg(id));
+  dialog->setTextValue(id);
+  connect(dialog, &QInputDialog::textValueSelected, this, [this, id](const QString& text) {
+    const QString why = scene_->renameNode(id, text);
+    // Asked again, the reason above, as the dialog closes itself whatever the answer.
+    if (!why.isEmpty()) QMetaObject::invokeMethod(this, [this, id, why] { askRename(id, why); }, Qt::QueuedConnection);
+  });
+  rename_dialog_ = dialog;
+  dialog->open();
+}
+
+QMenu* GraphView::buildContextMenu(const QPoint& view_pos) {
+  auto* menu = new QMenu(this);
+  menu->setAttribute(Qt::WA_DeleteOnClose);
+  const QPointF scene_pos = mapToScene(view_pos);
+  PortItem* port = nullptr;
+  NodeItem* node = nullptr;
+  LinkItem* link = nullptr;
+  for (QGraphicsItem* i : items(view_pos)) {
+    if (i->type() == PortItem::Type) {
+      port = static_cast<PortItem*>(i);
+      break;
+    }
+    if (i->type() == NodeItem::Type) {
+      node = static_cast<NodeItem*>(i);
+      break;
+    }
+    if (i->type() == LinkItem::Type && i->isVisible()) {
+      link = static_cast<LinkItem*>(i);
+      break;
+    }
+  }
+  const QPoint global = viewport()->mapToGlobal(view_pos);
+  if (port) {
+    menu->setObjectName("portMenu");
+    const QString label = port->label();
+    QAction* disconnect_all = menu->addAction(tr("Disconnect All Links of %1").arg(port->name()),
+                                              this, [this, label] { scene_->disconnectPort(label); });
+    disconnect_all->setObjectName("disconnectPort");
+    disconnect_all->setEnabled(!port->links().empty());
+    menu->addAction(tr("Add a Linked Node..."), this, [this, label, scene_pos, global] {
+          // Beside the port, on its open side, rather than on top of its node.
+          const QPointF at = scene_->portItem(label)->anchor() +
+                             QPointF(scene_->portItem(label)->isInput() ? -120 : 120, 0);
+          openLinkedQuickAdd(label, at, global);
+        })->setObjectName("addLinkedNode");
+  } else if (node) {
+    menu->setObjectName("nodeMenu");
+    if (!node->isSelected()) {
+      scene_->clearSelection();
+      node->setSelected(true);
+    }
+    const QString id = node->id();
+    const QString type = node->typeName();
+    menu->addAction(tr("&Delete"), this, [this] { scene_->deleteSelection(); })
+        ->setObjectName("deleteNode");
+    menu->addAction(tr("D&uplicate"), this, [this] { scene_->duplicateSelection(); })
+        ->setObjectName("duplicateNode");
+    QAction* rename = menu->addAction(tr("&Rename..."), this, [this, id] { askRename(id, {}); });
+    rename->setObjectName("renameNode");
+    rename->setShortcut(QKeySequence(Qt::Key_F2));
+    QAction* help = menu->addAction(tr("&Help on %1").arg(type), this,
+                                    [this, type] { Q_EMIT helpRequested(type); });
+    help->setObjectName("nodeHelp");
+    help->setShortcut(QKeySequence(Qt::Key_F1));
+    if (scene_->document()->compositeNames().contains(type))
+      menu->addAction(tr("&Open Composite"), this, [this, id] { Q_EMIT openCompositeRequested(id); })
+          ->setObjectName("openComposite");
+    if (scene_->selectedNodeIds().size() > 1) {
+      QMenu* arrange = menu->addMenu(tr("&Arrange"));
+      arrange->addActions(arrange_actions_.mid(1));
+    }
+  } else if (link) {
+    menu->setObjectName("linkMenu");
+    const DocLink l = link->link();
+    menu->addAction(tr("&Delete Link"), this, [this, l] {
+          scene_->undoStack()->push(new RemoveItemsCommand(scene_->document(), {}, {l}));
+        })->setObjectName("deleteLink");
+  } else {
+    menu->setObjectName("canvasMenu");
+    menu->addAction(tr("&Add Node..."), this, [this, scene_pos, global] { openQuickAdd(scene_pos, global); })
+        ->setObjectName("addNode");
+    QAction* paste = menu->addAction(tr("&Paste"), this, [this, scene_pos] {
+      scene_->pasteJson(QApplication::clipboard()->text(), QPointF());
+    });
+    paste->setObjectName("paste");
+    paste->setEnabled(!QApplication::clipboard()->text().isEmpty());
+    menu->addAction(tr("Select &All"), this, [this] { scene_->selectAll(); })
+        ->setObjectName("selectAll");
+    menu->addSeparator();
+    menu->addAction(arrange_actions_.front());
+    menu->addAction(tr("&Fit"), this, &GraphView::fitAll)->setObjectName("fit");
+  }
+  context_menu_ = menu;
+  return menu;
+}
+
+void GraphView::contextMenuEvent(QContextMenuEvent* event) {
+  if (context_menu_) context_menu_->close();
+  QMenu* menu = buildContextMenu(event->pos());
+  menu->popup(event->globalPos());
+  event->accept();
+}
+
+void GraphView::dragEnterEvent(QDragEnterEvent* event) {
+  if (Palette::typeFrom(event->mimeData()).isEmpty()) {
+    event->ignore();
+    return;
+  }
+  event->acceptProposedAction();
+}
+
+void GraphView::dragMoveEvent(QDragMoveEvent* event) {
+  if (Palette::typeFrom(event->mimeData()).isEmpty()) {
+    event->ignore();
+    return;
+  }
+  event->acceptProposedAction();
+}
+
+void GraphView::dropEvent(QDropEvent* event) {
+  const QString type = Palette::typeFrom(event->mimeData());
+  if (type.isEmpty()) {
+    event->ignore();
+    return;
+  }
+  QPointF at = mapToScene(event->position().toPoint()) - kDropGrab * scene_->presentationScale();
+  scene_->addNode(type, QPointF(std::round(at.x()), std::round(at.y())));
+  event->acceptProposedAction();
+  setFocus();
+}
+
+QRectF GraphView::exportRect() const {
+  QRectF r;
+  for (QGraphicsItem* i : scene_->items())
+    if (i->isVisible() && !i->parentItem() && i->type() != CalloutItem::Type) r |= i->sceneBoundingRect();
+  return r.isEmpty() ? r : r.adjusted(-kExportMargin, -kExportMargin, kExportMargin, kExportMargin);
+}
+
+bool GraphView::exportImage(const QString& path, double scale) {
+  const QRectF source = exportRect();
+  if (source.isEmpty()) return false;
+  // The picture shows the graph, not what the user happens to have selected or hovered.
+  const QList<QGraphicsItem*> selected = scene_->selectedItems();
+  scene_->clearSelection();
+  // Cached items would go into an SVG as bitmaps, their text no longer text.
+  std::vector<std::pair<QGraphicsItem*, QGraphicsItem::CacheMode>> cached;
+  for (QGraphicsItem* i : scene_->items())
+    if (i->cacheMode() != QGraphicsItem::NoCache) {
+      cached.push_back({i, i->cacheMode()});
+      i->setCacheMode(QGraphicsItem::NoCache);
+    }
+  auto draw = [&](QPainter& p, const QRectF& target) {
+    p.setRenderHints(QPainter::Antialiasing | QPainter::TextAntialiasing);
+    p.fillRect(target, canvasColor());
+    scene_->render(&p, target, source, Qt::KeepAspectRatio);
+  };
+  bool ok = false;
+  if (QFileInfo(path).suffix().compare("svg", Qt::CaseInsensitive) == 0) {
+    QSvgGenerator svg;
+    svg.setFileName(path);
+    svg.setSize(source.size().toSize());
+    svg.setViewBox(QRectF(QPointF(0, 0), source.size()));
+    svg.setTitle(scene_->document()->name());
+    svg.setDescription(tr("A SkyGraph graph"));
+    QPainter p;
+    if (p.begin(&svg)) {
+      draw(p, QRectF(QPointF(0, 0), source.size()));
+      ok = p.end();
+    }
+  } else {
+    QImage image((source.size() * scale).toSize(), QImage::Format_ARGB32_Premultiplied);
+    image.fill(canvasColor());
+    {
+      QPainter p(&image);
+      draw(p, QRectF(QPointF(0, 0), image.size()));
+    }
+    ok = image.save(path);
+  }
+  for (auto [item, mode] : cached) item->setCacheMode(mode);
+  for (QGraphicsItem* i : selected) i->setSelected(true);
+  return ok;
+}
+
+void GraphView::exportImageWithDialog() {
+  QString name = scene_->document()->path().isEmpty()
+                     ? QStringLiteral("graph.png")
+                     : QFileInfo(scene_->document()->path()).completeBaseName() + ".png";
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export Canvas Image"), name, tr("PNG image (*.png);;SVG drawing (*.svg)"));
+  if (!path.isEmpty()) exportImage(path);
 }
 
 }  // namespace skygraph::app

@@ -1,6 +1,7 @@
 #include "app/canvas/link_item.h"
 
 #include <QPainter>
+#include <QGraphicsScene>
 #include <QPainterPathStroker>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,13 @@
 #include "app/canvas/port_item.h"
 
 namespace skygraph::app {
+namespace {
+
+constexpr qreal kClearance = 14;  // between a detour and the nodes it avoids
+constexpr int kSamples = 48;
+constexpr int kMaxDetourTries = 4;
+
+}  // namespace
 
 LinkItem::LinkItem(const DocLink& link, PortItem* from, PortItem* to)
     : link_(link), from_(from), to_(to) {
@@ -62,11 +70,61 @@ QPen LinkItem::linkPen(const QColor& color, bool event) {
   return p;
 }
 
+QPainterPath LinkItem::detour(const QPointF& a, const QPointF& b, qreal lane) {
+  const qreal k = std::clamp((b.x() - a.x()) / 5, 12.0, 45.0);
+  QPainterPath p(a);
+  p.cubicTo(a + QPointF(k, 0), QPointF(a.x() + k, lane), QPointF(a.x() + 2 * k, lane));
+  p.lineTo(std::max(a.x() + 2 * k, b.x() - 2 * k), lane);
+  p.cubicTo(QPointF(b.x() - k, lane), b - QPointF(k, 0), b);
+  return p;
+}
+
+void LinkItem::setFaded(bool faded) {
+  if (faded == faded_) return;
+  faded_ = faded;
+  update();
+}
+
+std::vector<QRectF> LinkItem::obstaclesOn(const QPainterPath& p) const {
+  std::vector<QRectF> hits;
+  if (!scene()) return hits;
+  std::vector<QPointF> samples;
+  for (int i = 1; i < kSamples; ++i) samples.push_back(p.pointAtPercent(double(i) / kSamples));
+  for (QGraphicsItem* item : scene()->items(p.boundingRect(), Qt::IntersectsItemBoundingRect)) {
+    if (item->type() != NodeItem::Type || item == from_->node() || item == to_->node()) continue;
+    const QRectF r = item->sceneBoundingRect();
+    if (std::any_of(samples.begin(), samples.end(),
+                    [&](const QPointF& s) { return r.contains(s); }))
+      hits.push_back(r);
+  }
+  return hits;
+}
+
 void LinkItem::updatePath() {
   const QPointF a = from_->anchor();
   const QPointF b = to_->anchor();
   if (b.x() >= a.x() - 10) {
-    setPath(curve(a, b));
+    QPainterPath p = curve(a, b);
+    std::vector<QRectF> hits = obstaclesOn(p);
+    if (hits.empty()) {
+      setPath(p);
+      return;
+    }
+    // Over or under everything in the way, whichever is the shorter way round; a lane that
+    // runs into further nodes takes them in and tries again.
+    QRectF in_way;
+    for (const QRectF& r : hits) in_way |= r;
+    const qreal mid = (a.y() + b.y()) / 2;
+    for (int i = 0; i < kMaxDetourTries; ++i) {
+      const qreal above = in_way.top() - kClearance;
+      const qreal below = in_way.bottom() + kClearance;
+      const qreal lane = std::abs(mid - above) <= std::abs(below - mid) ? above : below;
+      p = detour(a, b, lane);
+      hits = obstaclesOn(p);
+      if (hits.empty()) break;
+      for (const QRectF& r : hits) in_way |= r;
+    }
+    setPath(p);
     return;
   }
   // A link that runs backwards would cross the nodes it joins and look like a link between
@@ -89,6 +147,7 @@ QPainterPath LinkItem::shape() const {
 
 void LinkItem::paint(QPainter* painter, const QStyleOptionGraphicsItem*, QWidget*) {
   painter->setRenderHint(QPainter::Antialiasing);
+  if (faded_ && !isSelected()) painter->setOpacity(painter->opacity() * 0.22);
   painter->setBrush(Qt::NoBrush);
   if (isSelected()) {
     painter->setPen(QPen(QColor(45, 125, 245, 110), 7, Qt::SolidLine, Qt::RoundCap));

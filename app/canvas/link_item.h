@@ -1,8 +1,10 @@
 // A link on the canvas: a cubic Bezier curve from an out-port or signal to an in-port or slot,
-// colored by the value type it carries, dashed for events.
+// colored by the value type it carries, dashed for events. A link that would run under other
+// nodes detours above or below them, so that it never seems to enter a node it does not join.
 #pragma once
 
 #include <QGraphicsPathItem>
+#include <vector>
 
 #include "app/document/graph_document.h"
 
@@ -29,6 +31,11 @@ class LinkItem : public QGraphicsPathItem {
   PortItem* to() const { return to_; }
 
   void updatePath();
+  // Drawn at a fraction of its opacity (events, when the user fades them to read the data flow).
+  void setFaded(bool faded);
+  bool isFaded() const { return faded_; }
+  // The node rectangles, other than its own two, that the path runs through.
+  std::vector<QRectF> obstaclesOn(const QPainterPath& path) const;
 
   // The curve between two points that leaves `a` to the right and enters `b` from the left;
   // the rubber band that follows the mouse is drawn with it.
@@ -36,6 +43,8 @@ class LinkItem : public QGraphicsPathItem {
   // From `a` round under everything down to `below`, into `b` from the left.
   static QPainterPath loopBelow(const QPointF& a, const QPointF& b, qreal below);
   static QPen linkPen(const QColor& color, bool event);
+  // From `a` over to a horizontal lane at height `lane`, along it, and into `b`.
+  static QPainterPath detour(const QPointF& a, const QPointF& b, qreal lane);
 
  private:
   void refreshToolTip();
@@ -43,6 +52,7 @@ class LinkItem : public QGraphicsPathItem {
   DocLink link_;
   PortItem* from_;
   PortItem* to_;
+  bool faded_ = false;
 };
 
 }  // namespace skygraph::app

@@ -31,7 +31,7 @@ QFont titleFont() {
 
 QFont subtitleFont() {
   QFont f;
-  f.setPointSizeF(8);
+  f.setPointSizeF(NodeItem::kSmallestTextPoints);
   return f;
 }
 

@@ -21,6 +21,9 @@ class NodeItem : public QGraphicsItem {
   // ports that its links name (addPort), so that an unknown node loses nothing.
   NodeItem(const DocNode& node, const NodeType* type);
 
+  // The size of the smallest text on a node (its type line): what must stay legible when fitting.
+  static constexpr qreal kSmallestTextPoints = 8;
+
   int type() const override { return Type; }
   QRectF boundingRect() const override;
   QPainterPath shape() const override;
@@ -30,6 +33,9 @@ class NodeItem : public QGraphicsItem {
   void setId(const QString& id);
   const QString& typeName() const { return type_name_; }
   bool isKnownType() const { return known_type_; }
+
+  // The card without shadow or halo, in item coordinates.
+  QRectF card() const { return QRectF(QPointF(0, 0), size_); }
 
   PortItem* port(const QString& name) const;
   const std::vector<PortItem*>& ports() const { return ports_; }

@@ -4,6 +4,7 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMimeData>
 #include <QScreen>
 #include <QTreeWidget>
 #include <QVBoxLayout>
@@ -18,6 +19,29 @@ namespace {
 constexpr int kTypeRole = Qt::UserRole;
 constexpr int kHelpRole = Qt::UserRole + 1;
 constexpr int kSearchRole = Qt::UserRole + 2;
+constexpr int kCategoryRole = Qt::UserRole + 3;
+
+QColor blend(const QColor& a, const QColor& b, double t) {
+  return QColor::fromRgbF(float(a.redF() * (1 - t) + b.redF() * t),
+                          float(a.greenF() * (1 - t) + b.greenF() * t),
+                          float(a.blueF() * (1 - t) + b.blueF() * t));
+}
+
+// The tree hands a dragged type to Qt's drag as a mime type that the canvas accepts.
+class TypeTree : public QTreeWidget {
+ public:
+  using QTreeWidget::QTreeWidget;
+
+ protected:
+  QStringList mimeTypes() const override { return {QString::fromLatin1(Palette::kMimeType)}; }
+  QMimeData* mimeData(const QList<QTreeWidgetItem*>& items) const override {
+    for (QTreeWidgetItem* item : items) {
+      const QString type = item->data(0, kTypeRole).toString();
+      if (!type.isEmpty()) return Palette::mimeDataFor(type);
+    }
+    return nullptr;
+  }
+};
 
 QTreeWidgetItem* typeItem(const QString& name, const QString& help, const QString& category) {
   auto* item = new QTreeWidgetItem(QStringList{name});
@@ -34,7 +58,8 @@ QTreeWidgetItem* categoryItem(const QString& category, int count) {
   f.setBold(true);
   item->setFont(0, f);
   item->setForeground(0, categoryColor(category).darker(160));
-  item->setFlags(Qt::ItemIsEnabled);  // a heading, not a choice
+  item->setFlags(Qt::ItemIsEnabled);  // a heading, not a choice, nor something to drag
+  item->setData(0, kCategoryRole, category);
   item->setData(0, kHelpRole,
                 QObject::tr("%n node type(s) in the category %1.", nullptr, count).arg(category));
   return item;
@@ -48,17 +73,20 @@ Palette::Palette(const NodeRegistry& registry, Mode mode, QWidget* parent)
   search_->setPlaceholderText(tr("Search node types"));
   search_->setClearButtonEnabled(true);
   search_->installEventFilter(this);
-  tree_ = new QTreeWidget(this);
+  tree_ = new TypeTree(this);
   tree_->setHeaderHidden(true);
   tree_->setRootIsDecorated(true);
   tree_->setUniformRowHeights(true);
   tree_->installEventFilter(this);
+  if (mode == Mode::Docked) {
+    tree_->setDragEnabled(true);
+    tree_->setDragDropMode(QAbstractItemView::DragOnly);
+  }
   help_ = new QLabel(this);
   help_->setWordWrap(true);
   help_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
   help_->setTextFormat(Qt::PlainText);
   help_->setMinimumHeight(help_->fontMetrics().lineSpacing() * 4);
-  help_->setStyleSheet("color: palette(dark);");
 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(mode == Mode::Popup ? QMargins(6, 6, 6, 6) : QMargins());
@@ -81,6 +109,58 @@ Palette::Palette(const NodeRegistry& registry, Mode mode, QWidget* parent)
     resize(320, 420);
   }
   rebuild();
+}
+
+QMimeData* Palette::mimeDataFor(const QString& type) {
+  auto* data = new QMimeData;
+  data->setData(QString::fromLatin1(kMimeType), type.toUtf8());
+  data->setText(type);  // for drops on a text field
+  return data;
+}
+
+QString Palette::typeFrom(const QMimeData* data) {
+  if (!data || !data->hasFormat(QString::fromLatin1(kMimeType))) return {};
+  return QString::fromUtf8(data->data(QString::fromLatin1(kMimeType)));
+}
+
+void Palette::restrictTo(const QStringList& types, const QString& reason) {
+  if (reason.isEmpty()) {
+    allowed_.reset();
+    search_->setPlaceholderText(tr("Search node types"));
+  } else {
+    allowed_ = QSet<QString>(types.begin(), types.end());
+    search_->setPlaceholderText(reason);
+  }
+  setFilter(search_->text());
+}
+
+void Palette::changeEvent(QEvent* event) {
+  QWidget::changeEvent(event);
+  if (event->type() == QEvent::PaletteChange && !recoloring_) applyThemeColors();
+}
+
+void Palette::applyThemeColors() {
+  recoloring_ = true;
+  const QColor base = tree_->palette().color(QPalette::Base);
+  const bool dark = base.lightness() < 128;
+  for (int i = 0; i < tree_->topLevelItemCount(); ++i) {
+    QTreeWidgetItem* cat = tree_->topLevelItem(i);
+    const QColor c = categoryColor(cat->data(0, kCategoryRole).toString());
+    cat->setForeground(0, readableOn(dark ? c.lighter(130) : c.darker(160), base));
+  }
+  // Qt's placeholder is the text at half alpha, too faint on a dark base: a grey that passes.
+  QPalette sp = search_->palette();
+  const QColor search_base = sp.color(QPalette::Base);
+  sp.setColor(QPalette::PlaceholderText,
+              readableOn(blend(sp.color(QPalette::Text), search_base, 0.45), search_base));
+  search_->setPalette(sp);
+  QPalette hp = help_->palette();
+  hp.setColor(QPalette::WindowText,
+              readableOn(blend(palette().color(QPalette::WindowText),
+                               palette().color(QPalette::Window), 0.3),
+                         palette().color(QPalette::Window)));
+  help_->setPalette(hp);
+  recoloring_ = false;
 }
 
 Palette* Palette::popup(const NodeRegistry& registry, const std::vector<Composite>& composites,
@@ -132,6 +212,7 @@ void Palette::rebuild() {
     tree_->addTopLevelItem(cat);
   }
   tree_->expandAll();
+  applyThemeColors();
   setFilter(search_->text());
 }
 
@@ -149,8 +230,10 @@ void Palette::setFilter(const QString& text) {
     for (int j = 0; j < cat->childCount(); ++j) {
       QTreeWidgetItem* item = cat->child(j);
       const QString hay = item->data(0, kSearchRole).toString();
-      const bool match = std::all_of(words.begin(), words.end(),
-                                     [&](const QString& w) { return hay.contains(w); });
+      const bool match =
+          (!allowed_ || allowed_->contains(item->data(0, kTypeRole).toString())) &&
+          std::all_of(words.begin(), words.end(),
+                      [&](const QString& w) { return hay.contains(w); });
       item->setHidden(!match);
       shown += match;
       if (!match) continue;

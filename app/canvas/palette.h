@@ -3,13 +3,16 @@
 // (Tab or a double-click on empty canvas), where typing a few letters and Enter adds a node.
 #pragma once
 
+#include <QSet>
 #include <QString>
 #include <QWidget>
+#include <optional>
 #include <vector>
 
 #include "engine/core/registry.h"
 
 class QLabel;
+class QMimeData;
 class QLineEdit;
 class QTreeWidget;
 class QTreeWidgetItem;
@@ -28,6 +31,12 @@ class Palette : public QWidget {
 
   enum class Mode { Docked, Popup };
 
+  // What a type dragged from the palette carries: its name, UTF-8.
+  static constexpr const char* kMimeType = "application/x-skygraph-node-type";
+  static QMimeData* mimeDataFor(const QString& type);
+  // The type a drag carries, or empty.
+  static QString typeFrom(const QMimeData* data);
+
   explicit Palette(const NodeRegistry& registry, Mode mode = Mode::Docked,
                    QWidget* parent = nullptr);
 
@@ -42,6 +51,9 @@ class Palette : public QWidget {
   // Shows the types whose name, category or help contains `text` (case-insensitive).
   void setFilter(const QString& text);
   QString filter() const;
+  // Offers only `types` (the ones that can take a link being drawn, say), and says why in the
+  // search box; an empty `reason` and no call offer everything.
+  void restrictTo(const QStringList& types, const QString& reason);
   // The type names shown, in order.
   QStringList visibleTypes() const;
   QString currentType() const;
@@ -55,9 +67,12 @@ class Palette : public QWidget {
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void changeEvent(QEvent* event) override;
 
  private:
   void rebuild();
+  // Text colors picked against the current palette, so that a dark theme stays readable.
+  void applyThemeColors();
   void choose(QTreeWidgetItem* item);
   void showHelp(QTreeWidgetItem* item);
   QTreeWidgetItem* firstVisibleType() const;
@@ -68,6 +83,8 @@ class Palette : public QWidget {
   QLineEdit* search_;
   QTreeWidget* tree_;
   QLabel* help_;
+  std::optional<QSet<QString>> allowed_;
+  bool recoloring_ = false;
 };
 
 }  // namespace skygraph::app

@@ -17,12 +17,6 @@ constexpr qreal kHitRadius = 9.0;  // larger than the mark: a port should be eas
 constexpr qreal kLabelGap = 10.0;
 constexpr qreal kRowHeight = 20.0;
 
-QFont labelFont() {
-  QFont f;
-  f.setPointSizeF(8.5);
-  return f;
-}
-
 QString kindWord(PortKind k) {
   switch (k) {
     case PortKind::DataOut:
@@ -50,6 +44,12 @@ QString toolTipFor(const PortItem::Info& info) {
 }
 
 }  // namespace
+
+QFont PortItem::labelFont() {
+  QFont f;
+  f.setPointSizeF(8.5);
+  return f;
+}
 
 PortItem::PortItem(NodeItem* node, Info info)
     : QGraphicsItem(node), node_(node), info_(std::move(info)) {

@@ -3,6 +3,7 @@
 // which never link to each other, look different at a glance.
 #pragma once
 
+#include <QFont>
 #include <QGraphicsItem>
 #include <QString>
 #include <vector>
@@ -51,6 +52,7 @@ class PortItem : public QGraphicsItem {
 
   void setLabelWidth(qreal width);  // the room the node gives to the name
   static qreal textWidth(const QString& name);
+  static QFont labelFont();
 
   void attach(LinkItem* link);
   void detach(LinkItem* link);

@@ -100,6 +100,15 @@ SetGraphParamCommand::SetGraphParamCommand(GraphDocument* doc, QString name, Jso
 void SetGraphParamCommand::redo() { doc_->setGraphParam(name_, new_); }
 void SetGraphParamCommand::undo() { doc_->setGraphParam(name_, old_); }
 
+SetInfoCommand::SetInfoCommand(GraphDocument* doc, QString key, QString value)
+    : doc_(doc), key_(std::move(key)), new_(std::move(value)) {
+  old_ = key_ == "name" ? doc->name() : doc->description();
+  setText(QObject::tr("Set the graph's %1").arg(key_));
+}
+
+void SetInfoCommand::redo() { doc_->setInfo(key_, new_); }
+void SetInfoCommand::undo() { doc_->setInfo(key_, old_); }
+
 ReplaceDocumentCommand::ReplaceDocumentCommand(GraphDocument* doc, Json before, Json after,
                                                const QString& text)
     : doc_(doc), before_(std::move(before)), after_(std::move(after)) {

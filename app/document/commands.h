@@ -89,6 +89,18 @@ class SetGraphParamCommand : public QUndoCommand {
   Json old_, new_;
 };
 
+// The graph's name or description.
+class SetInfoCommand : public QUndoCommand {
+ public:
+  SetInfoCommand(GraphDocument* doc, QString key, QString value);
+  void redo() override;
+  void undo() override;
+
+ private:
+  GraphDocument* doc_;
+  QString key_, old_, new_;
+};
+
 // The whole graph before and after an edit that reshapes it (group, ungroup).
 class ReplaceDocumentCommand : public QUndoCommand {
  public:

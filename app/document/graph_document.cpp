@@ -6,6 +6,8 @@
 #include "engine/core/link_check.h"
 #include "engine/file/graph_file.h"
 #include "engine/run/atomic_file.h"
+#include "app/document/graph_shape.h"
+#include "app/document/preserving_json.h"
 
 namespace skygraph::app {
 
@@ -81,6 +83,7 @@ void GraphDocument::fromJson(const Json& doc) {
           links_.push_back({qstr(l["from"]), qstr(l["to"])});
     if (!layout) layOut();
   }
+  invalidateIndex();
   rebuildCompositeTypes();
   dirty_ = false;
   Q_EMIT reset();
@@ -89,8 +92,11 @@ void GraphDocument::fromJson(const Json& doc) {
 
 void GraphDocument::replace(const Json& doc) {
   const QString path = path_;
+  std::string text;
+  text.swap(file_text_);  // the views rebuilt on reset() must not see the file's problems
   fromJson(doc);
   path_ = path;
+  file_text_ = text;
   touch();
 }
 
@@ -117,7 +123,8 @@ Json GraphDocument::compositeDefinition(const QString& name) const {
   if (lib.is_discarded() || !lib.contains("composites") || !lib["composites"].contains(key))
     return nullptr;
   const Json& found = lib["composites"][key];
-  return found.is_object() ? found : Json(nullptr);
+  // A library's definition is read as the graph's own are: of the shape the tools expect.
+  return checkCompositeShape(found) ? Json(nullptr) : found;
 }
 
 void GraphDocument::rebuildCompositeTypes() {
@@ -199,11 +206,12 @@ void GraphDocument::layOut() {
 
 void GraphDocument::clear() {
   path_.clear();
+  file_text_.clear();
+  Q_EMIT opened();
   fromJson(Json{{"skygraph", kGraphFormatVersion}, {"name", "untitled"}});
 }
 
-QString GraphDocument::load(const QString& path) {
-  std::string text;
+QString GraphDocument::readFile(const QString& path, Json& value, std::string& text) {
   const std::string err = readGraphSource(str(path), JsonLimits{}, text);
   if (!err.empty()) return qstr(err);
   JsonSource src;
@@ -214,16 +222,39 @@ QString GraphDocument::load(const QString& path) {
         .arg(jerr.pos.line)
         .arg(jerr.pos.column)
         .arg(qstr(jerr.message));
-  if (!src.value.is_object()) return path + ": a graph file must be a JSON object";
-  fromJson(src.value);
+  if (const auto bad = checkGraphShape(src.value)) {
+    const SourcePos at = src.at(bad->pointer);
+    return at.line > 0 ? QString("%1:%2:%3: %4").arg(path).arg(at.line).arg(at.column).arg(qstr(bad->message))
+                       : QString("%1: %2").arg(path, qstr(bad->message));
+  }
+  value = std::move(src.value);
+  return {};
+}
+
+void GraphDocument::adopt(const QString& path, const Json& value, std::string text) {
+  // The path first: the views rebuilt on reset() ask for the problems, which name the file.
   path_ = path;
+  file_text_ = std::move(text);
+  Q_EMIT opened();
+  fromJson(value);
+}
+
+QString GraphDocument::load(const QString& path) {
+  Json value;
+  std::string text;
+  if (QString err = readFile(path, value, text); !err.isEmpty()) return err;
+  adopt(path, value, std::move(text));
   return {};
 }
 
 QString GraphDocument::save(const QString& path) {
-  const std::string e = writeFileAtomically(str(path), toJson().dump(2) + "\n");
+  const Json now = toJson();
+  const std::string text = file_text_.empty() || path != path_ ? dumpGraphOrdered(now) + "\n"
+                                                               : rewritePreserving(file_text_, now);
+  const std::string e = writeFileAtomically(str(path), text);
   if (!e.empty()) return qstr(e);
   path_ = path;
+  file_text_ = text;
   setClean();
   return {};
 }
@@ -234,9 +265,13 @@ const DocNode* GraphDocument::node(const QString& id) const {
 }
 
 int GraphDocument::nodeIndex(const QString& id) const {
-  for (size_t i = 0; i < nodes_.size(); ++i)
-    if (nodes_[i].id == id) return static_cast<int>(i);
-  return -1;
+  if (!index_valid_) {
+    index_.clear();
+    index_.reserve(static_cast<qsizetype>(nodes_.size()));
+    for (size_t i = 0; i < nodes_.size(); ++i) index_.insert(nodes_[i].id, static_cast<int>(i));
+    index_valid_ = true;
+  }
+  return index_.value(id, -1);
 }
 
 QString GraphDocument::name() const { return qstr(rest_.value("name", std::string())); }
@@ -278,9 +313,13 @@ std::optional<QString> GraphDocument::checkLink(const QString& from, const QStri
 }
 
 Problems GraphDocument::validate() const {
-  const QString label = path_.isEmpty() ? QString("untitled") : path_;
   const std::string dir = path_.isEmpty() ? std::string(".") : str(QFileInfo(path_).absolutePath());
-  return loadGraphText(toJson().dump(2), str(label), dir, registry_).problems;
+  if (!path_.isEmpty() && !dirty_ && !file_text_.empty())
+    return loadGraphText(file_text_, str(path_), dir, registry_).problems;
+  const QString label = path_.isEmpty() ? QString("untitled") : path_;
+  Problems problems = loadGraphText(toJson().dump(2), str(label), dir, registry_).problems;
+  for (Problem& p : problems) p.pos = {};  // lines of our own serialization mean nothing to the user
+  return problems;
 }
 
 void GraphDocument::touch() {
@@ -299,6 +338,7 @@ void GraphDocument::setClean() {
 void GraphDocument::insertNode(const DocNode& n, int index) {
   if (index < 0 || index > static_cast<int>(nodes_.size())) index = static_cast<int>(nodes_.size());
   nodes_.insert(nodes_.begin() + index, n);
+  invalidateIndex();
   Q_EMIT nodeAdded(n.id);
   touch();
 }
@@ -307,6 +347,7 @@ void GraphDocument::removeNode(const QString& id) {
   const int i = nodeIndex(id);
   if (i < 0) return;
   nodes_.erase(nodes_.begin() + i);
+  invalidateIndex();
   Q_EMIT nodeRemoved(id);
   touch();
 }
@@ -335,6 +376,7 @@ void GraphDocument::renameNode(const QString& id, const QString& new_id) {
   const int i = nodeIndex(id);
   if (i < 0 || node(new_id)) return;
   nodes_[static_cast<size_t>(i)].id = new_id;
+  invalidateIndex();
   auto fix = [&](QString& label) {
     if (label.startsWith(id + ".")) label = new_id + label.mid(id.size());
   };
@@ -368,6 +410,12 @@ void GraphDocument::setGraphParam(const QString& name, const Json& value) {
   else
     decl = value;
   Q_EMIT graphParamChanged(name);
+  touch();
+}
+
+void GraphDocument::setInfo(const QString& key, const QString& value) {
+  rest_[str(key)] = str(value);
+  Q_EMIT infoChanged();
   touch();
 }
 

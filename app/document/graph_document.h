@@ -4,6 +4,7 @@
 // inspector are views of it, and every change goes through an undoable command (commands.h).
 #pragma once
 
+#include <QHash>
 #include <QObject>
 #include <QPointF>
 #include <QString>
@@ -47,9 +48,13 @@ class GraphDocument : public QObject {
   // Places every node in columns that follow the links (for files without a layout).
   void layOut();
 
-  // Reading and writing files. Returns an error text, empty on success. save() writes
-  // atomically and marks the document clean.
+  // Reading and writing files. Returns an error text, empty on success; a file that cannot be
+  // read or parsed leaves the document as it was. save() writes atomically, keeps the order and
+  // formatting of what did not change, and marks the document clean.
   QString load(const QString& path);
+  // The two halves of load(): reading and parsing, which changes nothing, and taking the result.
+  static QString readFile(const QString& path, Json& value, std::string& text);
+  void adopt(const QString& path, const Json& value, std::string text);
   QString save(const QString& path);
   const QString& path() const { return path_; }
 
@@ -78,7 +83,9 @@ class GraphDocument : public QObject {
   // nothing. Knows node types, so it works before any module exists.
   std::optional<QString> checkLink(const QString& from, const QString& to) const;
 
-  // Everything the engine's loader finds wrong, at once.
+  // Everything the engine's loader finds wrong, at once. While the graph is as read from its
+  // file, each problem names that file and its line; once edited, the file and no line (the
+  // lines on disk no longer hold the graph); a new graph is "untitled".
   Problems validate() const;
 
   // Raw edits; the undo commands call these, and each emits its signal.
@@ -90,6 +97,7 @@ class GraphDocument : public QObject {
   void insertLink(const DocLink& l, int index = -1);
   void removeLink(const DocLink& l);
   void setGraphParam(const QString& name, const Json& value);  // the value, help kept
+  void setInfo(const QString& key, const QString& value);      // "name" or "description"
 
   bool isDirty() const { return dirty_; }
   void setClean();
@@ -104,13 +112,17 @@ class GraphDocument : public QObject {
   void linkAdded(const skygraph::app::DocLink& link);
   void linkRemoved(const skygraph::app::DocLink& link);
   void graphParamChanged(const QString& name);
+  void infoChanged();  // the graph's name or description
   void reset();    // after fromJson()/clear(): rebuild every view
+  void opened();   // after adopt()/clear(): another graph, so views drop what the last one showed
   void changed();  // after any edit
   void dirtyChanged(bool dirty);
 
  private:
   void touch();
   void rebuildCompositeTypes();
+  void invalidateIndex() { index_valid_ = false; }
+
 
   const NodeRegistry& registry_;
   std::vector<DocNode> nodes_;
@@ -119,7 +131,14 @@ class GraphDocument : public QObject {
   Json rest_ = Json::object();  // every other top-level key, kept as it was
   std::map<QString, NodeType> composite_types_;
   QString path_;
+  // The file's text as read or last written: problems of an unchanged graph point into it, and
+  // saving rewrites only what changed.
+  std::string file_text_;
   bool dirty_ = false;
+  // Node ids to places, rebuilt on the first look-up after an edit: a graph of 10,000 nodes
+  // loads without 10,000 linear searches.
+  mutable QHash<QString, int> index_;
+  mutable bool index_valid_ = false;
 };
 
 }  // namespace skygraph::app

@@ -6,6 +6,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace skygraph::app {
@@ -25,6 +26,10 @@ struct GreedyArrow {
 };
 
 struct MazeSnapshot {
+  // False for "no maze here": a graph without a Maze2D, or nothing sampled yet. The view then
+  // shows its placeholder and ignores every other field.
+  bool valid = false;
+
   std::vector<std::array<double, 4>> walls;  // segments x1, y1, x2, y2
   std::array<double, 2> start{};
   std::array<double, 2> goal{};
@@ -47,6 +52,13 @@ struct MazeSnapshot {
   int value_nx = 0;
   int value_ny = 0;
   std::vector<double> values;
+  // The greedy action at the same cell centers, indexed like `values`: its index among the
+  // learner's actions (-1 where unknown) and its Q. Either may be empty; the hover readout then
+  // leaves the action out.
+  std::vector<int> greedy_action;
+  std::vector<double> greedy_q;
+  // Names of the actions by index, for the readout; "action k" where missing or empty.
+  std::vector<std::string> action_labels;
 
   std::vector<GreedyArrow> arrows;
   std::optional<std::array<double, 2>> robot;

@@ -45,6 +45,16 @@ QColor withAlpha(QColor c, int alpha) {
   return c;
 }
 
+// Ticks at whole numbers only, for axes that count (episodes, control steps): a curve of three
+// episodes has no episode 0.5.
+class IntegerTicker : public QCPAxisTicker {
+ protected:
+  double getTickStep(const QCPRange& range) override {
+    return std::max(1.0, std::round(QCPAxisTicker::getTickStep(range)));
+  }
+  int getSubTickCount(double step) override { return step >= 5 ? QCPAxisTicker::getSubTickCount(step) : 0; }
+};
+
 }  // namespace
 
 LearningCurvePlot::LearningCurvePlot(QWidget* parent) : QWidget(parent), plot_(new QCustomPlot(this)) {
@@ -65,6 +75,7 @@ LearningCurvePlot::LearningCurvePlot(QWidget* parent) : QWidget(parent), plot_(n
   plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignBottom | Qt::AlignRight);
   plot_->yAxis->setLabel(tr("Return"));
   plot_->xAxis->setLabel(defaultXLabel());
+  applyXTicker();
   plot_->setContextMenuPolicy(Qt::CustomContextMenu);
 
   connect(plot_, &QCustomPlot::customContextMenuRequested, this, &LearningCurvePlot::showContextMenu);
@@ -240,6 +251,24 @@ int LearningCurvePlot::addRun(const QString& name, const QString& group) {
   return index;
 }
 
+int LearningCurvePlot::findRun(const QString& name) const {
+  for (std::size_t i = 0; i < runs_.size(); ++i)
+    if (runs_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int LearningCurvePlot::pointCount(int run) const {
+  if (run < 0 || run >= runCount()) return 0;
+  return static_cast<int>(runs_[static_cast<std::size_t>(run)].points.size());
+}
+
+void LearningCurvePlot::renameRun(int run, const QString& name) {
+  if (run < 0 || run >= runCount()) return;
+  runs_[static_cast<std::size_t>(run)].name = name;
+  updateLegendNames();
+  scheduleReplot();
+}
+
 QString LearningCurvePlot::runName(int run) const {
   return run >= 0 && run < runCount() ? runs_[static_cast<std::size_t>(run)].name : QString();
 }
@@ -383,9 +412,17 @@ void LearningCurvePlot::updateLegendNames() {
   plot_->legend->setVisible(plot_->legend->itemCount() > 0);
 }
 
+void LearningCurvePlot::applyXTicker() {
+  if (x_axis_ == XAxis::WallTime)
+    plot_->xAxis->setTicker(QSharedPointer<QCPAxisTicker>::create());
+  else
+    plot_->xAxis->setTicker(QSharedPointer<IntegerTicker>::create());
+}
+
 void LearningCurvePlot::setXAxis(XAxis mode) {
   if (mode == x_axis_) return;
   x_axis_ = mode;
+  applyXTicker();
   if (x_label_override_.isEmpty()) plot_->xAxis->setLabel(defaultXLabel());
   for (Run& r : runs_) rebuildRunGraphs(r);
   for (Group& g : groups_) g.dirty = true;
@@ -517,7 +554,28 @@ void LearningCurvePlot::rescale() {
   }
   if (!any) return;
   plot_->rescaleAxes(true);
-  plot_->yAxis->scaleRange(1.1);
+  // From the first point on the ranges make sense: a single episode is not at the centre of
+  // -400..400, and a flat curve is not a range of width zero with one label twice.
+  // QCustomPlot widens a zero-width range about its point; the data's own bounds are wanted.
+  double x_max = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < plot_->graphCount(); ++i) {
+    bool found = false;
+    const QCPRange r = plot_->graph(i)->getKeyRange(found);
+    if (found && plot_->graph(i)->visible()) x_max = std::max(x_max, r.upper);
+  }
+  if (std::isfinite(x_max)) {
+    // Episodes and steps count from 0; a short run still shows a few whole ticks.
+    const double span = x_axis_ == XAxis::WallTime ? 1.0 : 10.0;
+    plot_->xAxis->setRange(0.0, std::max(x_max, span));
+  }
+  QCPRange y = plot_->yAxis->range();
+  if (y.size() < 1e-9 * std::max(1.0, std::fabs(y.center()))) {
+    const double half = log_y_ ? std::fabs(y.center()) * 0.5 : std::max(1.0, std::fabs(y.center()) * 0.1);
+    y = QCPRange(y.center() - half, y.center() + half);
+    plot_->yAxis->setRange(y);
+  } else {
+    plot_->yAxis->scaleRange(1.1);
+  }
 }
 
 bool LearningCurvePlot::exportPng(const QString& path, int width, int height) {
@@ -574,7 +632,27 @@ QCPGraph* LearningCurvePlot::meanGraph(int run) const {
   return groups_[static_cast<std::size_t>(runs_[static_cast<std::size_t>(run)].group)].mean;
 }
 
-void LearningCurvePlot::applyTheme() { applyPlotTheme(plot_, palette()); }
+void LearningCurvePlot::applyTheme() {
+  applyPlotTheme(plot_, palette());
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * font_scale_);
+  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis}) {
+    axis->setTickLabelFont(f);
+    axis->setLabelFont(f);
+  }
+  plot_->legend->setFont(f);
+  if (title_) {
+    QFont t = f;
+    t.setBold(true);
+    title_->setFont(t);
+  }
+}
+
+void LearningCurvePlot::setFontScale(double scale) {
+  font_scale_ = std::clamp(scale, 0.5, 4.0);
+  applyTheme();
+  plot_->replot(QCustomPlot::rpQueuedReplot);
+}
 
 void LearningCurvePlot::changeEvent(QEvent* event) {
   QWidget::changeEvent(event);

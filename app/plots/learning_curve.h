@@ -43,6 +43,9 @@ class LearningCurvePlot : public QWidget {
   int addRun(const QString& name, const QString& group = QString());
   int runCount() const { return static_cast<int>(runs_.size()); }
   QString runName(int run) const;
+  int findRun(const QString& name) const;  // -1 when none
+  int pointCount(int run) const;
+  void renameRun(int run, const QString& name);
   void appendEpisode(int run, double episode, double control_steps, double wall_time, double value);
 
   void setXAxis(XAxis mode);
@@ -66,6 +69,8 @@ class LearningCurvePlot : public QWidget {
   // Overrides the x label that otherwise follows the x-axis mode; empty restores it.
   void setXLabel(const QString& label);
   void setToolbarVisible(bool visible);
+  // Tick labels, axis labels, title and legend at `scale` times the widget's font (presentation).
+  void setFontScale(double scale);
 
   // Draws whatever is pending now rather than at the next tick.
   void flush();
@@ -128,6 +133,7 @@ class LearningCurvePlot : public QWidget {
   void scheduleReplot();
   void onTick();
   void rescale();
+  void applyXTicker();
   void applyTheme();
 
   QCustomPlot* plot_ = nullptr;
@@ -150,6 +156,7 @@ class LearningCurvePlot : public QWidget {
   QString x_label_override_;
   QTimer replot_timer_;
   bool pending_ = false;
+  double font_scale_ = 1.0;
 };
 
 }  // namespace skygraph::app

@@ -46,6 +46,10 @@ struct RobotFrameRequest {
   // Wall time (steady clock, s) at which a live frame was sent and not yet shown; 0 when none
   // is on its way. Frames do not pile up in the GUI's queue when it is slower than the engine.
   std::atomic<double> pending_since{0};
+  // The camera the user turns and zooms with the mouse; it keeps following the robot.
+  std::atomic<double> azimuth{-60.0};   // degrees about world z
+  std::atomic<double> elevation{20.0};  // degrees above the ground
+  std::atomic<double> zoom{1.0};        // times the scene's own view distance
 };
 
 class RobotSampler : public QObject {

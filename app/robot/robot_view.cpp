@@ -1,5 +1,9 @@
 #include "app/robot/robot_view.h"
 
+#include <QMouseEvent>
+#include <QWheelEvent>
+#include <cmath>
+
 #include <QContextMenuEvent>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -18,7 +22,9 @@ namespace skygraph::app {
 class RobotCanvas : public QWidget {
  public:
   explicit RobotCanvas(RobotView* view) : QWidget(view), view_(view) {
+    setObjectName("robotCanvas");
     setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+    setToolTip(tr("Drag to turn the camera about the robot, wheel to zoom, double-click to reset"));
   }
 
  protected:
@@ -58,8 +64,29 @@ class RobotCanvas : public QWidget {
     p.drawText(box, Qt::TextWordWrap, text);
   }
 
+  // Drag to orbit about the robot, wheel to zoom, double click for the default view.
+  void mousePressEvent(QMouseEvent* e) override {
+    if (e->button() == Qt::LeftButton) last_ = e->position();
+  }
+  void mouseMoveEvent(QMouseEvent* e) override {
+    if (!(e->buttons() & Qt::LeftButton)) return;
+    const QPointF d = e->position() - last_;
+    last_ = e->position();
+    view_->orbit(-0.4 * d.x(), 0.3 * d.y());
+  }
+  void mouseDoubleClickEvent(QMouseEvent*) override { view_->resetCamera(); }
+  void wheelEvent(QWheelEvent* e) override {
+    view_->zoomBy(std::pow(0.9, e->angleDelta().y() / 120.0));
+    e->accept();
+  }
+  void resizeEvent(QResizeEvent* e) override {
+    QWidget::resizeEvent(e);
+    view_->fitRenderSize();
+  }
+
  private:
   RobotView* view_;
+  QPointF last_;
 };
 
 RobotView::RobotView(QWidget* parent) : QWidget(parent) {
@@ -85,8 +112,44 @@ RobotView::RobotView(QWidget* parent) : QWidget(parent) {
   refresh();
 }
 
+void RobotView::orbit(double d_azimuth, double d_elevation) {
+  request_->azimuth.store(std::fmod(request_->azimuth.load() + d_azimuth, 360.0));
+  request_->elevation.store(std::clamp(request_->elevation.load() + d_elevation, -85.0, 85.0));
+  Q_EMIT cameraChanged();
+}
+
+void RobotView::zoomBy(double factor) {
+  request_->zoom.store(std::clamp(request_->zoom.load() * factor, 0.25, 6.0));
+  Q_EMIT cameraChanged();
+}
+
+void RobotView::resetCamera() {
+  const RobotFrameRequest defaults;
+  request_->azimuth.store(defaults.azimuth.load());
+  request_->elevation.store(defaults.elevation.load());
+  request_->zoom.store(defaults.zoom.load());
+  Q_EMIT cameraChanged();
+}
+
+void RobotView::setFillView(bool on) {
+  fill_ = on;
+  if (on) fitRenderSize();
+}
+
+void RobotView::fitRenderSize() {
+  if (!fill_ || !canvas_) return;
+  // The frame at the view's size, within what one frame may cost the engine thread.
+  QSize s = canvas_->size().boundedTo(QSize(1280, 960));
+  if (s.width() < 64 || s.height() < 48) return;
+  if (s == renderSize()) return;
+  request_->width.store(s.width());
+  request_->height.store(s.height());
+  Q_EMIT cameraChanged();  // a paused run draws at the new size
+}
+
 void RobotView::setRenderSize(const QSize& size) {
   if (size.isEmpty()) return;
+  fill_ = false;
   request_->width.store(size.width());
   request_->height.store(size.height());
   refresh();
@@ -234,13 +297,17 @@ void RobotView::hideEvent(QHideEvent* e) {
 void RobotView::contextMenuEvent(QContextMenuEvent* e) {
   QMenu menu(this);
   QMenu* sizes = menu.addMenu(tr("Frame size"));
-  const QSize now = renderSize();
+  QAction* fill = sizes->addAction(tr("Fill the view"), [this] { setFillView(true); });
+  fill->setCheckable(true);
+  fill->setChecked(fill_);
+  const QSize now = fill_ ? QSize() : renderSize();
   for (const QSize s : {QSize(320, 240), QSize(640, 480), QSize(960, 720), QSize(1280, 960)}) {
     QAction* a = sizes->addAction(tr("%1 x %2").arg(s.width()).arg(s.height()),
                                   [this, s] { setRenderSize(s); });
     a->setCheckable(true);
     a->setChecked(s == now);
   }
+  menu.addAction(tr("Reset camera"), this, &RobotView::resetCamera);
   QAction* ex = menu.addAction(tr("Export snapshot..."), this, &RobotView::exportInteractively);
   ex->setEnabled(exportRefusal().isEmpty());
   menu.exec(e->globalPos());

@@ -29,7 +29,14 @@ class RobotView : public QWidget {
 
   // What the sampler reads: the frame size asked for, whether the view is on screen.
   std::shared_ptr<RobotFrameRequest> request() const { return request_; }
-  void setRenderSize(const QSize& size);  // default 640x480
+  void setRenderSize(const QSize& size);  // default 640x480; a fixed size ends fill mode
+  // Fill mode (the default): frames are drawn at the view's own size, so they fill the dock.
+  void setFillView(bool on);
+  bool fillView() const { return fill_; }
+  // The camera, orbited by dragging and zoomed by the wheel; a double click resets it.
+  void orbit(double d_azimuth, double d_elevation);
+  void zoomBy(double factor);
+  void resetCamera();
   QSize renderSize() const;
   // Whether the view can be seen: a dock behind another tab is "visible" to Qt but off screen,
   // so the window passes its dock's visibilityChanged here. Live frames only when seen.
@@ -67,6 +74,8 @@ class RobotView : public QWidget {
 
  signals:
   void frameShown();
+  // The user turned or zoomed the camera: a paused run should draw its frame again.
+  void cameraChanged();
 
  protected:
   void showEvent(QShowEvent* e) override;
@@ -76,6 +85,7 @@ class RobotView : public QWidget {
  private:
   friend class RobotCanvas;
   void refresh();
+  void fitRenderSize();
   void exportInteractively();
 
   std::shared_ptr<RobotFrameRequest> request_ = std::make_shared<RobotFrameRequest>();
@@ -87,6 +97,7 @@ class RobotView : public QWidget {
   QLabel* info_ = nullptr;
   QToolButton* export_ = nullptr;
   bool dock_seen_ = true;
+  bool fill_ = true;
 };
 
 }  // namespace skygraph::app

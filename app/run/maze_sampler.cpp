@@ -39,6 +39,7 @@ void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
       q_ = &static_cast<OutPort<fa::ActionValueFunction*>*>(p)->get();
   }
   if (!maze_) return;
+  base_.valid = true;
   x_ = &maze_->state.get();
   const maze2d::Layout& l = maze_->world().layout();
   for (const auto& w : l.walls) base_.walls.push_back({w.p1.x(), w.p1.y(), w.p2.x(), w.p2.y()});
@@ -60,6 +61,18 @@ void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
         base_.wind.push_back({w.x(), w.y()});
       }
   }
+  if (auto* radial = dynamic_cast<RadialActionsNode*>(action_)) {
+    // Action k moves towards angle 2 pi k / N from +y, counter-clockwise (see fillValues).
+    static const char* compass[] = {"N", "NW", "W", "SW", "S", "SE", "E", "NE"};
+    const int n = radial->directions();
+    for (int k = 0; k < n; ++k) {
+      const double deg = 360.0 * k / n;
+      const int c = static_cast<int>(std::lround(deg / 45.0)) % 8;
+      base_.action_labels.push_back(std::abs(deg - 45.0 * std::lround(deg / 45.0)) < 1e-9
+                                        ? compass[c]
+                                        : "direction " + std::to_string(k) + " (" + std::to_string(static_cast<int>(deg)) + " deg)");
+    }
+  }
   if (const bf::NGnet* net = network(bf_); net && net->dimension() == 2) {
     for (const auto& b : net->bfs())
       base_.bfs.push_back({{b.mu[0], b.mu[1]}, {b.sigma(0, 0), b.sigma(0, 1), b.sigma(1, 0), b.sigma(1, 1)}});
@@ -77,12 +90,20 @@ void MazeSampler::fillValues(MazeSnapshot& s) {
   const int n = 24;
   s.value_nx = s.value_ny = n;
   s.values.resize(static_cast<size_t>(n * n));
+  s.greedy_action.resize(static_cast<size_t>(n * n));
+  s.greedy_q.resize(static_cast<size_t>(n * n));
   const double h = s.half_size;
   for (int iy = 0; iy < n; ++iy)
     for (int ix = 0; ix < n; ++ix) {
       x << -h + (ix + 0.5) * 2 * h / n, -h + (iy + 0.5) * 2 * h / n;
       net->features(x, phi);
-      s.values[static_cast<size_t>(iy * n + ix)] = q.maxValue(phi);
+      q.choiceValues(phi, values);
+      Eigen::Index best = 0;
+      const double v = values.size() > 0 ? values.maxCoeff(&best) : std::nan("");
+      const auto i = static_cast<size_t>(iy * n + ix);
+      s.values[i] = v;
+      s.greedy_action[i] = values.size() > 0 ? static_cast<int>(best) : -1;
+      s.greedy_q[i] = v;
     }
   // Greedy arrows: where the best action of each region leads.
   const int m = 10;
@@ -141,6 +162,8 @@ std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, boo
   s.value_nx = values_.value_nx;
   s.value_ny = values_.value_ny;
   s.values = values_.values;
+  s.greedy_action = values_.greedy_action;
+  s.greedy_q = values_.greedy_q;
   s.arrows = values_.arrows;
   return s;
 }

@@ -17,17 +17,24 @@ double now() {
 // Forwards the graph's events (structure changes, warnings) to the GUI thread.
 class Forwarder final : public GraphListener {
  public:
-  explicit Forwarder(RunController* c) : c_(c) {}
-  void onGraphEvent(const Json& e) override {
-    const QString text = QString::fromStdString(e.dump());
-    QMetaObject::invokeMethod(c_, [c = c_, text] { Q_EMIT c->graphEvent(text); }, Qt::QueuedConnection);
-  }
+  explicit Forwarder(std::function<void(QString)> send) : send_(std::move(send)) {}
+  void onGraphEvent(const Json& e) override { send_(QString::fromStdString(e.dump())); }
 
  private:
-  RunController* c_;
+  std::function<void(QString)> send_;
 };
 
 }  // namespace
+
+template <class F>
+void RunController::deliver(F&& f) {
+  QMetaObject::invokeMethod(
+      this,
+      [this, gen = generation_.load(), f = std::forward<F>(f)] {
+        if (gen == generation_.load()) f();
+      },
+      Qt::QueuedConnection);
+}
 
 RunController::RunController(const NodeRegistry& registry, QObject* parent)
     : QObject(parent), registry_(registry) {
@@ -53,13 +60,15 @@ QString RunController::load(const Json& graph, const QString& label, const QStri
   }
   graph_ = std::move(r.graph);
   loop_ = loop;
-  listener_ = std::make_unique<Forwarder>(this);
+  listener_ = std::make_unique<Forwarder>(
+      [this](QString text) { deliver([this, text] { Q_EMIT graphEvent(text); }); });
   graph_->addListener(listener_.get());
   loop_->setSafePointHook([this] { safePoint(); });
   target_ = episodes;
   done_ = 0;
   mode_ = Mode::Pause;
   quit_ = false;
+  settle_request_ = false;
   updateAttention();
   run_wall_start_ = now();
   setState(State::Paused);
@@ -69,7 +78,7 @@ QString RunController::load(const Json& graph, const QString& label, const QStri
 
 void RunController::setState(State s) {
   if (state_.exchange(s) == s) return;
-  QMetaObject::invokeMethod(this, [this, s] { Q_EMIT stateChanged(s); }, Qt::QueuedConnection);
+  deliver([this, s] { Q_EMIT stateChanged(s); });
 }
 
 void RunController::run() {
@@ -110,6 +119,7 @@ void RunController::stop() {
     wake_.notify_all();
   }
   if (thread_.joinable()) thread_.join();
+  ++generation_;
   if (graph_ && listener_) graph_->removeListener(listener_.get());
   graph_.reset();
   loop_ = nullptr;
@@ -129,6 +139,22 @@ void RunController::inspect(std::function<void(Graph&)> f) {
   updateAttention();
 }
 
+void RunController::sampleSettled() {
+  // On the engine thread, whose renderer context the robot's frames need: it draws when it
+  // next waits (paused or finished), or at its next safe point while it runs.
+  std::lock_guard lock(mutex_);
+  if (!graph_) return;
+  settle_request_ = true;
+  updateAttention();
+  wake_.notify_all();
+}
+
+void RunController::serviceSettleRequest() {
+  if (!settle_request_) return;
+  settle_request_ = false;
+  if (sampler_ && loop_) sampler_(*graph_, *loop_, true);
+}
+
 void RunController::post(StructureChange change) {
   if (graph_) graph_->post(std::move(change));
 }
@@ -138,14 +164,15 @@ void RunController::waitWhilePaused(std::unique_lock<std::mutex>& lock) {
     setState(State::Paused);
     for (auto& f : inspections_) f(*graph_);
     inspections_.clear();
+    serviceSettleRequest();
     wake_.wait(lock);
   }
   if (!quit_) setState(State::Running);
 }
 
 void RunController::updateAttention() {
-  attention_.store(quit_ || mode_ != Mode::Run || !inspections_.empty() ||
-                   speed_.load() != Speed::Fast);
+  attention_.store(quit_ || mode_ != Mode::Run || !inspections_.empty() || settle_request_ ||
+                   speed_.load() > 0);
 }
 
 void RunController::safePoint() {
@@ -158,14 +185,15 @@ void RunController::safePoint() {
   if (quit_) return;
   for (auto& f : inspections_) f(*graph_);
   inspections_.clear();
+  settle_request_ = false;  // the frame below is of this moment
   updateAttention();
   if (sampler_) sampler_(*graph_, *loop_, false);
   if (mode_ == Mode::Action && loop_->actionsDone() > action_mark_) mode_ = Mode::Pause;
   waitWhilePaused(lock);
-  const Speed sp = speed_.load();
-  if (sp != Speed::Fast && !quit_) {
-    // Real time: simulated time of this episode keeps pace with the wall clock.
-    const double scale = sp == Speed::RealTime ? 1.0 : 10.0;
+  const double speed = speed_.load();
+  if (speed > 0 && !quit_) {
+    // Simulated time of this episode keeps pace with the wall clock, times the speed.
+    const double scale = 1.0 / speed;
     const double due = episode_wall_start_ + scale * loop_->stepsDone() * loop_->dt();
     lock.unlock();
     const double wait = due - now();
@@ -186,7 +214,10 @@ void RunController::threadMain() {
       setState(State::Finished);
       std::unique_lock lock(mutex_);
       mode_ = Mode::Pause;
-      while (!quit_) wake_.wait(lock);
+      while (!quit_) {
+        serviceSettleRequest();
+        wake_.wait(lock);
+      }
       return;
     }
     episode_wall_start_ = now();
@@ -201,7 +232,7 @@ void RunController::threadMain() {
                               .arg(done_.load())
                               .arg(QString::fromStdString(f.moduleId()), f.what());
       setState(State::Failed);
-      QMetaObject::invokeMethod(this, [this, msg] { Q_EMIT failed(msg); }, Qt::QueuedConnection);
+      deliver([this, msg] { Q_EMIT failed(msg); });
       std::unique_lock lock(mutex_);
       while (!quit_) wake_.wait(lock);
       return;
@@ -209,12 +240,9 @@ void RunController::threadMain() {
     if (r.end_reason == "stopped") return;
     const long ep = done_.fetch_add(1);
     const double wall = now() - run_wall_start_;
-    QMetaObject::invokeMethod(
-        this,
-        [this, ep, r, wall] {
-          Q_EMIT episodeFinished(ep, r.total_return, r.steps, r.actions, r.sim_time, wall);
-        },
-        Qt::QueuedConnection);
+    deliver([this, ep, r, wall] {
+      Q_EMIT episodeFinished(ep, r.total_return, r.steps, r.actions, r.sim_time, wall);
+    });
     std::lock_guard lock(mutex_);
     if (mode_ == Mode::Episode || mode_ == Mode::Action) mode_ = Mode::Pause;
     updateAttention();

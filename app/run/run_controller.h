@@ -1,5 +1,5 @@
 // Runs a graph on its own thread for the app: run, pause, step one episode or one action,
-// stop, and the speed (flat out, real time, slow motion). The engine thread and the GUI meet
+// stop, and the speed (flat out, or simulated time at a multiple of real time). The engine thread and the GUI meet
 // only here: commands go in through a mutex-guarded state, results come out as queued signals.
 #pragma once
 
@@ -21,7 +21,6 @@ class RunController : public QObject {
   Q_OBJECT
 
  public:
-  enum class Speed { Fast, RealTime, Slow };  // slow motion: a tenth of real time
   enum class State { Idle, Running, Paused, Finished, Failed };
 
   explicit RunController(const NodeRegistry& registry, QObject* parent = nullptr);
@@ -36,11 +35,14 @@ class RunController : public QObject {
   void stepEpisode();
   void stepAction();
   void stop();
-  void setSpeed(Speed s) {
-    speed_.store(s);
+  // Simulated seconds per wall-clock second: 1 is real time, 0.1 slow motion for a class,
+  // 0 (or less) flat out.
+  void setSpeed(double factor) {
+    speed_.store(factor > 0 ? factor : 0.0);
     std::lock_guard lock(mutex_);
     updateAttention();
   }
+  double speed() const { return speed_.load(); }
 
   State state() const { return state_.load(); }
   long episodesDone() const { return done_.load(); }
@@ -56,6 +58,9 @@ class RunController : public QObject {
   // between episodes (paused, stepped, finished): the app samples what it draws there.
   using Sampler = std::function<void(Graph&, EpisodeLoop&, bool settled)>;
   void setSampler(Sampler sampler) { sampler_ = std::move(sampler); }
+  // Has the sampler look at the graph as it stands, settled: a run just loaded shows its
+  // start (the maze, the robot) before the first episode.
+  void sampleSettled();
 
  signals:
   void episodeFinished(long episode, double total_return, long steps, long actions,
@@ -71,6 +76,7 @@ class RunController : public QObject {
   void setState(State s);
   void waitWhilePaused(std::unique_lock<std::mutex>& lock);
   void updateAttention();  // with mutex_ held
+  void serviceSettleRequest();  // engine thread, with mutex_ held
 
   const NodeRegistry& registry_;
   std::unique_ptr<Graph> graph_;
@@ -79,7 +85,12 @@ class RunController : public QObject {
   long target_ = 0;
   std::atomic<long> done_{0};
   std::atomic<State> state_{State::Idle};
-  std::atomic<Speed> speed_{Speed::Fast};
+  std::atomic<double> speed_{0.0};
+  // Bumped by every stop: what an ended run had queued for the GUI thread is dropped there, so
+  // no episode or event of the last graph reaches the views of the next.
+  std::atomic<int> generation_{0};
+  template <class F>
+  void deliver(F&& f);
   std::atomic<bool> attention_{true};  // whether a safe point must take the lock
   Sampler sampler_;
 
@@ -87,6 +98,7 @@ class RunController : public QObject {
   std::condition_variable wake_;
   Mode mode_ = Mode::Pause;
   bool quit_ = false;
+  bool settle_request_ = false;
   long action_mark_ = 0;
   bool in_episode_ = false;  // guarded by mutex_ where it matters: read while the engine waits
   std::vector<std::function<void(Graph&)>> inspections_;

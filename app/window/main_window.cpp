@@ -13,6 +13,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QRegularExpression>
+#include <QScreen>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -24,8 +25,15 @@
 #include "app/canvas/graph_scene.h"
 #include "app/document/commands.h"
 #include "app/document/composites.h"
+#include "app/document/graph_shape.h"
 #include "app/window/composite_editor.h"
+#include "app/window/start_page.h"
+#include "app/canvas/find_bar.h"
+#include <QVBoxLayout>
+#include "app/help/node_help.h"
 #include <QInputDialog>
+#include <QStackedWidget>
+#include <QTextBrowser>
 #include "app/canvas/graph_view.h"
 #include "app/canvas/node_item.h"
 #include "app/canvas/palette.h"
@@ -44,12 +52,35 @@ namespace skygraph::app {
 MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* parent)
     : QMainWindow(parent), registry_(registry), options_(options) {
   setObjectName("SkyGraphMainWindow");
+  base_font_ = QApplication::font();
   doc_ = new GraphDocument(registry_, this);
   undo_ = new QUndoStack(this);
   runner_ = new RunController(registry_, this);
   scene_ = new GraphScene(doc_, undo_, this);
   view_ = new GraphView(scene_, this);
-  setCentralWidget(view_);
+  start_page_ = new StartPage(registry_, shippedGraphsDir(), this);
+  // The canvas page: the find bar (Ctrl+F) over the canvas.
+  canvas_page_ = new QWidget(this);
+  auto* canvas_layout = new QVBoxLayout(canvas_page_);
+  canvas_layout->setContentsMargins(0, 0, 0, 0);
+  canvas_layout->setSpacing(0);
+  find_bar_ = new FindBar(view_, canvas_page_);
+  find_bar_->hide();
+  canvas_layout->addWidget(find_bar_);
+  canvas_layout->addWidget(view_, 1);
+  central_ = new QStackedWidget(this);
+  central_->addWidget(canvas_page_);
+  central_->addWidget(start_page_);
+  connect(view_, &GraphView::helpRequested, this, &MainWindow::showNodeHelp);
+  connect(view_, &GraphView::openCompositeRequested, this, [this](const QString& id) {
+    if (const QString err = openComposite(id); !err.isEmpty()) status_->setText(tr("Cannot open: %1").arg(err));
+  });
+  setCentralWidget(central_);
+  connect(start_page_, &StartPage::openRequested, this, [this](const QString& f) {
+    if (maybeSave()) openFile(f);
+  });
+  connect(start_page_, &StartPage::newRequested, this, [this] { newGraph(); });
+  connect(start_page_, &StartPage::openDialogRequested, this, [this] { openDialog(); });
   buildDocks();
   buildActions();
   status_ = new QLabel(tr("Ready"));
@@ -60,11 +91,12 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
     refreshProblems();
   });
   connect(doc_, &GraphDocument::reset, this, [this] {
-    robot_->clear();  // another graph: the last one's robot is not its
     refreshProblems();
     refreshComposites();
     view_->fitAll();
   });
+  // Another graph: no view keeps what the last one showed.
+  connect(doc_, &GraphDocument::opened, this, &MainWindow::resetViews);
   connect(doc_, &GraphDocument::dirtyChanged, this, [this] { updateTitle(); });
   connect(undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
     if (clean) doc_->setClean();
@@ -85,14 +117,16 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   forwardEdits();
   connect(runner_, &RunController::failed, this, [this](const QString& msg) {
     status_->setText(tr("Run failed: %1").arg(msg));
-    problems_->addItem(tr("run: %1").arg(msg));
+    addProblem(tr("run: %1").arg(msg));
   });
 
   QSettings s;
+  bool placed = false;
   if (options_.restore_settings) {
-    restoreGeometry(s.value("window/geometry").toByteArray());
+    placed = restoreGeometry(s.value("window/geometry").toByteArray());
     restoreState(s.value("window/state").toByteArray());
   }
+  fitToScreen(!placed);
   setTheme(options_.restore_settings ? s.value("window/theme", "light").toString() : "light");
   rebuildRecentMenu();
   doc_->clear();
@@ -108,6 +142,16 @@ MainWindow::~MainWindow() {
   doc_->disconnect();
   // The scene announces selection changes while it deletes its items.
   scene_->disconnect(this);
+}
+
+void MainWindow::fitToScreen(bool default_size) {
+  // A projector's 1280x720 or a laptop's 1366x768 holds the whole window, status bar included.
+  const QScreen* sc = screen() ? screen() : QGuiApplication::primaryScreen();
+  const QRect avail = sc ? sc->availableGeometry() : QRect(0, 0, 1600, 1000);
+  QSize want = default_size ? QSize(1600, 1000) : size();
+  want = want.boundedTo(avail.size());
+  resize(want);
+  if (!avail.contains(frameGeometry())) move(avail.topLeft());
 }
 
 QString MainWindow::recoveryPath() {
@@ -131,7 +175,11 @@ void MainWindow::buildDocks() {
   inspector_ = new Inspector(doc_, undo_, this);
   dock(tr("Inspector"), "inspector", inspector_, Qt::RightDockWidgetArea);
   problems_ = new QListWidget(this);
+  problems_->setObjectName("problems");
   problems_->setMinimumWidth(240);
+  problems_->setWordWrap(true);  // a problem is read whole, not cut at the dock's edge
+  problems_->setTextElideMode(Qt::ElideNone);
+  problems_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   dock(tr("Problems"), "problems", problems_, Qt::BottomDockWidgetArea);
   connect(problems_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
     // Problems name their node as node 'id'; clicking one selects it on the canvas.
@@ -154,6 +202,12 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(findChild<QDockWidget*>("curve"), probes);
   findChild<QDockWidget*>("curve")->raise();
   probes_ = std::make_shared<Probes>();
+  help_ = new QTextBrowser(this);
+  help_->setObjectName("helpText");
+  help_->setOpenExternalLinks(false);
+  QDockWidget* help_dock = dock(tr("Help"), "help", help_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(findChild<QDockWidget*>("curve"), help_dock);
+  help_dock->hide();
   maze_ = new MazeView(this);
   QDockWidget* maze_dock = dock(tr("Maze"), "maze", maze_, Qt::RightDockWidgetArea);
   // The robot view shares the maze's place, as a tab; closed until a run's graph has a robot to
@@ -165,6 +219,10 @@ void MainWindow::buildDocks() {
   robot_dock->hide();
   // Behind the maze's tab the view is off screen but not hidden: no live frames then.
   connect(robot_dock, &QDockWidget::visibilityChanged, robot_, &RobotView::setSeen);
+  // Turned while paused or before a run: the frame of that moment, drawn again.
+  connect(robot_, &RobotView::cameraChanged, this, [this] {
+    if (runner_->loaded() && runner_->state() != RunController::State::Running) runner_->sampleSettled();
+  });
   resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
   resizeDocks({maze_dock}, {560}, Qt::Horizontal);
   resizeDocks({findChild<QDockWidget*>("palette")}, {230}, Qt::Horizontal);
@@ -175,33 +233,21 @@ void MainWindow::buildDocks() {
 
 void MainWindow::buildActions() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&New"), QKeySequence::New, this, [this] {
-    if (!maybeSave()) return;
-    runner_->stop();
-    undo_->clear();
-    doc_->clear();
-  });
-  file->addAction(tr("&Open..."), QKeySequence::Open, this, [this] {
-    if (!maybeSave()) return;
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open graph"), QString(),
-                                                   tr("SkyGraph graphs (*.json)"));
-    if (!p.isEmpty()) openFile(p);
-  });
+  file->addAction(tr("&New"), QKeySequence::New, this, [this] { newGraph(); });
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, [this] { openDialog(); });
   recent_menu_ = file->addMenu(tr("Open &Recent"));
   file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
-    if (doc_->path().isEmpty()) {
-      const QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), "untitled.json",
-                                                     tr("SkyGraph graphs (*.json)"));
-      if (!p.isEmpty()) saveTo(p);
-    } else {
+    if (doc_->path().isEmpty())
+      saveAs();
+    else
       saveTo(doc_->path());
-    }
   });
-  file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), doc_->path(),
-                                                   tr("SkyGraph graphs (*.json)"));
-    if (!p.isEmpty()) saveTo(p);
-  });
+  QAction* save_as = file->addAction(tr("Save &As..."), this, [this] { saveAs(); });
+  // Not every platform's key theme has a Save As key; this one does what users type.
+  QList<QKeySequence> save_as_keys = QKeySequence::keyBindings(QKeySequence::SaveAs);
+  if (!save_as_keys.contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S)))
+    save_as_keys.prepend(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+  save_as->setShortcuts(save_as_keys);
   file->addSeparator();
   file->addAction(tr("Export learning curve..."), this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export learning curve"), "curve.png",
@@ -210,6 +256,7 @@ void MainWindow::buildActions() {
     else if (p.endsWith(".csv")) plot_->exportCsv(p);
     else if (!p.isEmpty()) plot_->exportPng(p, 1200, 700);
   });
+  file->addAction(tr("Export canvas image (PNG, SVG)..."), view_, [this] { view_->exportImageWithDialog(); });
   file->addAction(tr("Export maze view..."), this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export maze"), "maze.png", tr("PNG (*.png)"));
     if (!p.isEmpty()) maze_->exportPng(p, 900);
@@ -234,19 +281,34 @@ void MainWindow::buildActions() {
   QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
   undo->setShortcut(QKeySequence::Undo);
   QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
+  // The platform's Redo keys, and the two every user types whatever the platform says.
+  QList<QKeySequence> redo_keys = QKeySequence::keyBindings(QKeySequence::Redo);
+  for (const QKeySequence& k : {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)})
+    if (!redo_keys.contains(k)) redo_keys << k;
+  redo->setShortcuts(redo_keys);
   edit->addAction(undo);
   edit->addAction(redo);
   edit->addSeparator();
-  edit->addAction(tr("Cu&t"), QKeySequence::Cut, scene_, [this] {
+  QAction* cut = edit->addAction(tr("Cu&t"), QKeySequence::Cut, scene_, [this] {
     scene_->copySelection();
     scene_->deleteSelection();
   });
-  edit->addAction(tr("&Copy"), QKeySequence::Copy, scene_, [this] { scene_->copySelection(); });
+  QAction* copy = edit->addAction(tr("&Copy"), QKeySequence::Copy, scene_, [this] { scene_->copySelection(); });
   edit->addAction(tr("&Paste"), QKeySequence::Paste, scene_, [this] { scene_->paste(); });
-  edit->addAction(tr("&Duplicate"), QKeySequence(Qt::CTRL | Qt::Key_D), scene_,
-                  [this] { scene_->duplicateSelection(); });
-  edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
+  QAction* duplicate = edit->addAction(tr("&Duplicate"), QKeySequence(Qt::CTRL | Qt::Key_D), scene_,
+                                       [this] { scene_->duplicateSelection(); });
+  QAction* del = edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
+  // What acts on the selection is enabled only while there is one.
+  auto sync_selection_actions = [this, cut, copy, duplicate, del] {
+    const bool nodes = !scene_->selectedNodeIds().isEmpty();
+    const bool any = nodes || !scene_->selectedLinks().empty();
+    cut->setEnabled(nodes);
+    copy->setEnabled(nodes);
+    duplicate->setEnabled(nodes);
+    del->setEnabled(any);
+  };
+  connect(scene_, &QGraphicsScene::selectionChanged, this, sync_selection_actions);
+  sync_selection_actions();
   edit->addAction(tr("Select &All"), QKeySequence::SelectAll, scene_, [this] { scene_->selectAll(); });
   edit->addSeparator();
   edit->addAction(tr("&Group into composite..."), QKeySequence(Qt::CTRL | Qt::Key_G), this, [this] {
@@ -280,6 +342,15 @@ void MainWindow::buildActions() {
     view_->openQuickAdd(view_->mapToScene(c), view_->viewport()->mapToGlobal(c));
   });
 
+  edit->addSeparator();
+  QAction* find = edit->addAction(tr("&Find node..."), QKeySequence::Find, this, [this] {
+    central_->setCurrentWidget(canvas_page_);
+    find_bar_->activate();
+  });
+  find->setObjectName("find");
+  QMenu* arrange = menuBar()->addMenu(tr("&Arrange"));
+  arrange->addActions(view_->arrangeActions());
+
   QMenu* viewm = menuBar()->addMenu(tr("&View"));
   viewm->addAction(tr("&Fit graph"), QKeySequence(Qt::Key_F), view_, [this] { view_->fitAll(); });
   viewm->addAction(tr("Zoom &in"), QKeySequence::ZoomIn, view_, [this] { view_->zoomIn(); });
@@ -291,11 +362,21 @@ void MainWindow::buildActions() {
   viewm->addAction(tr("&Light theme"), this, [this] { setTheme("light"); });
   viewm->addAction(tr("&Dark theme"), this, [this] { setTheme("dark"); });
 
+  viewm->addSeparator();
+  for (QAction* a : view_->viewActions())
+    if (a->objectName() != "presentationMode") viewm->addAction(a);  // the window's own below
+  viewm->addSeparator();
+  QAction* present = viewm->addAction(tr("&Presentation"), this, [this](bool on) { setPresentation(on); });
+  present->setObjectName("presentation");
+  present->setCheckable(true);
+  present->setShortcut(QKeySequence(Qt::Key_F11));
+  present->setToolTip(tr("Larger fonts, ports and plot labels, to read on a projector"));
+
   QMenu* runm = menuBar()->addMenu(tr("&Run"));
   QToolBar* bar = addToolBar(tr("Run"));
   bar->setObjectName("runbar");
   run_ = runm->addAction(tr("&Run"), QKeySequence(Qt::Key_F5), this, [this] {
-    if (!runner_->loaded() || runner_->state() == RunController::State::Finished ||
+    if (preview_ || !runner_->loaded() || runner_->state() == RunController::State::Finished ||
         runner_->state() == RunController::State::Failed) {
       if (!startRun(episodes_->value())) return;
     }
@@ -303,36 +384,60 @@ void MainWindow::buildActions() {
   });
   pause_ = runm->addAction(tr("&Pause"), QKeySequence(Qt::Key_F6), this, [this] { runner_->pause(); });
   step_episode_ = runm->addAction(tr("Step &episode"), QKeySequence(Qt::Key_F7), this, [this] {
-    if (!runner_->loaded() && !startRun(episodes_->value(), true)) return;
+    if ((preview_ || !runner_->loaded()) && !startRun(episodes_->value(), true)) return;
     runner_->stepEpisode();
   });
   step_action_ = runm->addAction(tr("Step &action"), QKeySequence(Qt::Key_F8), this, [this] {
-    if (!runner_->loaded() && !startRun(episodes_->value(), true)) return;
+    if ((preview_ || !runner_->loaded()) && !startRun(episodes_->value(), true)) return;
     runner_->stepAction();
   });
   stop_ = runm->addAction(tr("&Stop"), QKeySequence(Qt::SHIFT | Qt::Key_F5), this, [this] { runner_->stop(); });
   reset_ = runm->addAction(tr("Rese&t"), QKeySequence(Qt::CTRL | Qt::Key_R), this,
                            [this] { startRun(episodes_->value(), true); });
+  run_->setObjectName("run");
+  pause_->setObjectName("pause");
+  step_episode_->setObjectName("stepEpisode");
+  step_action_->setObjectName("stepAction");
+  stop_->setObjectName("stop");
+  reset_->setObjectName("reset");
   for (QAction* a : {run_, pause_, step_episode_, step_action_, stop_, reset_}) bar->addAction(a);
   bar->addSeparator();
   bar->addWidget(new QLabel(tr(" Episodes ")));
   episodes_ = new QSpinBox;
+  episodes_->setObjectName("episodes");
   episodes_->setRange(1, 100000000);
   episodes_->setValue(1000);
   bar->addWidget(episodes_);
   bar->addWidget(new QLabel(tr(" Seed ")));
   seed_ = new QSpinBox;
+  seed_->setObjectName("seed");
   seed_->setRange(0, 2147483647);
   seed_->setValue(1);
   bar->addWidget(seed_);
   bar->addWidget(new QLabel(tr(" Speed ")));
   speed_ = new QComboBox;
-  speed_->addItems({tr("As fast as possible"), tr("Real time"), tr("Slow motion")});
+  speed_->setObjectName("speed");
+  // Simulated seconds per second; a demo in class slows the robot down to watch it.
+  for (const auto& [label, factor] : std::initializer_list<std::pair<QString, double>>{
+           {tr("As fast as possible"), 0.0}, {tr("0.1x"), 0.1}, {tr("0.25x"), 0.25}, {tr("0.5x"), 0.5},
+           {tr("1x (real time)"), 1.0}, {tr("2x"), 2.0}, {tr("5x"), 5.0}, {tr("10x"), 10.0}})
+    speed_->addItem(label, factor);
+  speed_->setToolTip(tr("Simulated time per second of wall-clock time"));
   bar->addWidget(speed_);
-  connect(speed_, &QComboBox::currentIndexChanged, this, [this](int i) {
-    runner_->setSpeed(i == 0 ? RunController::Speed::Fast
-                             : i == 1 ? RunController::Speed::RealTime : RunController::Speed::Slow);
+  connect(speed_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { runner_->setSpeed(speed_->itemData(i).toDouble()); });
+  QMenu* helpm = menuBar()->addMenu(tr("&Help"));
+  helpm->addAction(tr("&Start page"), this, [this] { showStartPage(); });
+  QAction* node_help = helpm->addAction(tr("Help on the selected &node"), QKeySequence::HelpContents, this, [this] {
+    const QStringList ids = scene_->selectedNodeIds();
+    const DocNode* n = ids.size() == 1 ? doc_->node(ids.front()) : nullptr;
+    if (n)
+      showNodeHelp(n->type);
+    else
+      status_->setText(tr("Select one node, then press F1 for its help."));
   });
+  node_help->setObjectName("nodeHelp");
+  helpm->addAction(tr("&Keyboard shortcuts"), this, [this] { showShortcuts(); });
   onRunState(RunController::State::Idle);
 }
 
@@ -375,12 +480,18 @@ void MainWindow::refreshProblems() {
   static const QRegularExpression re("node '([^'/]+)");
   for (const Problem& p : doc_->validate()) {
     const QString text = QString::fromStdString(p.format());
-    problems_->addItem(text);
+    addProblem(text);
     const auto m = re.match(QString::fromStdString(p.message));
     if (m.hasMatch()) by_node[m.captured(1)] << QString::fromStdString(p.message);
   }
   scene_->setProblems(by_node);
   if (problems_->count() == 0) problems_->addItem(tr("No problems: the graph is ready to run."));
+  else if (doc_->nodes().empty()) problems_->insertItem(0, tr("The graph is empty: add nodes from the palette (or press Tab on the canvas), or open a shipped graph."));
+}
+
+void MainWindow::addProblem(const QString& text) {
+  auto* item = new QListWidgetItem(text, problems_);
+  item->setToolTip(text);
 }
 
 void MainWindow::writeRecovery() {
@@ -403,8 +514,9 @@ bool MainWindow::restoreRecovery() {
   std::string text;
   if (!readWholeFile(recoveryPath().toStdString(), text)) return false;
   const Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.contains("graph")) return false;
+  if (j.is_discarded() || !j.is_object() || !j.contains("graph") || checkGraphShape(j["graph"])) return false;
   undo_->clear();
+  resetViews();
   doc_->fromJson(j["graph"]);
   doc_->markDirty();  // restored, but not saved anywhere yet
   updateTitle();
@@ -413,24 +525,152 @@ bool MainWindow::restoreRecovery() {
 }
 
 bool MainWindow::openFile(const QString& path) {
-  runner_->stop();
-  undo_->clear();
-  const QString err = doc_->load(path);
+  Json value;
+  std::string text;
+  const QString err = GraphDocument::readFile(path, value, text);
   if (!err.isEmpty()) {
-    problems_->clear();
-    problems_->addItem(err);
+    // Refused whole: the graph, title and problems on screen stay those of the open graph.
     status_->setText(tr("Could not open %1").arg(path));
+    last_error_ = err;
+    if (options_.offer_recovery)
+      QMessageBox::warning(this, tr("Cannot open graph"),
+                           tr("%1 cannot be opened:\n\n%2").arg(QDir::toNativeSeparators(path), err));
     return false;
   }
+  runner_->stop();
+  undo_->clear();
+  doc_->adopt(path, value, std::move(text));
   addRecent(path);
   updateTitle();
-  plot_->clear();
-  plot_run_ = -1;
+  applyRunSection();
+  central_->setCurrentWidget(canvas_page_);
   status_->setText(tr("Opened %1").arg(path));
+  preview();
   return true;
 }
 
-bool MainWindow::saveTo(const QString& path) {
+void MainWindow::applyRunSection() {
+  // The graph's own run settings, or the defaults: never what was typed for the last graph.
+  const Json doc = doc_->toJson();
+  const Json run = doc.contains("run") && doc["run"].is_object() ? doc["run"] : Json::object();
+  const Json episodes = run.value("episodes", Json());
+  episodes_->setValue(episodes.is_number_integer() ? static_cast<int>(std::clamp<std::int64_t>(
+                                                         episodes.get<std::int64_t>(), 1, episodes_->maximum()))
+                                                   : 1000);
+  const Json seed = run.value("seed", Json());
+  if (seed.is_number_integer())
+    seed_->setValue(static_cast<int>(std::clamp<std::int64_t>(seed.get<std::int64_t>(), 0, seed_->maximum())));
+}
+
+void MainWindow::resetViews() {
+  // An editor of the last graph's composite would write it into this one.
+  for (CompositeEditor* e : findChildren<CompositeEditor*>()) e->reject();
+  ++view_generation_;
+  preview_ = false;
+  runner_->stop();
+  plot_->clear();
+  plot_run_ = -1;
+  maze_->clear();
+  robot_->clear();
+  probe_plot_->clear();
+}
+
+void MainWindow::preview() {
+  // A graph that can run is loaded paused, so that the maze and the robot show what this graph
+  // has before the first episode; one that cannot keeps its problems on view.
+  if (!doc_->validate().empty()) return;
+  if (startRun(episodes_->value(), /*paused=*/true)) preview_ = true;
+}
+
+QString MainWindow::shippedGraphsDir() {
+  const QString here = QCoreApplication::applicationDirPath();
+  for (const QString& candidate :
+       {here + "/../../graphs", here + "/../share/skygraph/graphs", QDir::currentPath() + "/graphs",
+        QString(SKYGRAPH_GRAPHS_DIR)})
+    if (QFileInfo(candidate).isDir()) return QDir(candidate).canonicalPath();
+  return QDir::currentPath();
+}
+
+void MainWindow::newGraph() {
+  if (!maybeSave()) return;
+  runner_->stop();
+  undo_->clear();
+  doc_->clear();
+  applyRunSection();
+  central_->setCurrentWidget(canvas_page_);
+}
+
+void MainWindow::openDialog() {
+  if (!maybeSave()) return;
+  const QString start = doc_->path().isEmpty() ? shippedGraphsDir() : QFileInfo(doc_->path()).absolutePath();
+  const QString p = QFileDialog::getOpenFileName(this, tr("Open graph"), start,
+                                                 tr("SkyGraph graphs (*.json);;All files (*)"));
+  if (!p.isEmpty()) openFile(p);
+}
+
+void MainWindow::showStartPage() {
+  start_page_->setRecentFiles(QSettings().value("recent").toStringList());
+  central_->setCurrentWidget(start_page_);
+}
+
+bool MainWindow::startPageShown() const { return central_->currentWidget() == start_page_; }
+
+void MainWindow::showNodeHelp(const QString& type) {
+  const NodeType* t = doc_->nodeType(type);
+  help_->setHtml(t ? nodeHelpHtml(*t) : tr("<p>No node type '%1'.</p>").arg(type.toHtmlEscaped()));
+  auto* dock = findChild<QDockWidget*>("help");
+  dock->show();
+  dock->raise();
+}
+
+void MainWindow::setPresentation(bool on) {
+  if (on == presentation_) return;
+  presentation_ = on;
+  // Everything a class reads from the back row grows together: fonts, ports, plot labels.
+  const double scale = on ? kPresentationScale : 1.0;
+  QFont f = base_font_;
+  f.setPointSizeF(base_font_.pointSizeF() * scale);
+  QApplication::setFont(f);
+  plot_->setFontScale(scale);
+  probe_plot_->setFont(f);
+  maze_->setFontScale(scale);
+  view_->setPresentationScale(scale);
+  view_->fitAll();
+  if (QAction* a = findChild<QAction*>("presentation")) a->setChecked(on);
+}
+
+void MainWindow::showShortcuts() {
+  QString html = tr("<h3>Keyboard shortcuts</h3><table cellpadding=3>");
+  QList<QPair<QString, QString>> rows;
+  for (QAction* a : findChildren<QAction*>()) {
+    if (a->shortcut().isEmpty() || a->text().isEmpty()) continue;
+    const QPair<QString, QString> row(a->shortcut().toString(QKeySequence::NativeText), a->text().remove('&'));
+    if (!rows.contains(row)) rows << row;
+  }
+  rows << QPair<QString, QString>(tr("Tab, double-click"), tr("Quick-add a node on the canvas"))
+       << QPair<QString, QString>(tr("Wheel"), tr("Zoom the canvas about the cursor"))
+       << QPair<QString, QString>(tr("Middle button, Space+drag"), tr("Pan the canvas"));
+  for (const auto& [keys, what] : rows)
+    html += "<tr><td><b>" + keys.toHtmlEscaped() + "</b></td><td>" + what.toHtmlEscaped() + "</td></tr>";
+  html += "</table>";
+  help_->setHtml(html);
+  auto* dock = findChild<QDockWidget*>("help");
+  dock->show();
+  dock->raise();
+}
+
+void MainWindow::saveAs() {
+  const QString start = doc_->path().isEmpty() ? shippedGraphsDir() + "/untitled.json" : doc_->path();
+  QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), start, tr("SkyGraph graphs (*.json)"));
+  if (p.isEmpty()) return;
+  saveTo(p);
+}
+
+bool MainWindow::saveTo(const QString& given) {
+  // A graph saved without the suffix would be hidden by the Open dialog's filter.
+  const QString path = QFileInfo(given).suffix().compare("json", Qt::CaseInsensitive) == 0
+                           ? given
+                           : given + ".json";
   const QString err = doc_->save(path);
   if (!err.isEmpty()) {
     QMessageBox::warning(this, tr("Save failed"), err);
@@ -477,6 +717,7 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 bool MainWindow::startRun(long episodes, bool paused) {
+  preview_ = false;
   const QString dir = doc_->path().isEmpty() ? QDir::currentPath() : QFileInfo(doc_->path()).absolutePath();
   const QString err = runner_->load(doc_->toJson(), doc_->path().isEmpty() ? "untitled" : doc_->path(),
                                     dir, static_cast<std::uint64_t>(seed_->value()), episodes);
@@ -485,8 +726,15 @@ bool MainWindow::startRun(long episodes, bool paused) {
     status_->setText(tr("The graph cannot run yet: see Problems."));
     return false;
   }
-  // Runs of one graph form one group, so the plot can show their mean and spread.
-  plot_run_ = plot_->addRun(tr("seed %1").arg(seed_->value()), doc_->path());
+  // Runs of one graph form one group, so the plot can show their mean and spread. A run reset
+  // before it had an episode leaves no curve; each run has a label of its own.
+  QString label = tr("seed %1").arg(seed_->value());
+  for (int k = 2; plot_->findRun(label) >= 0; ++k) label = tr("seed %1 (%2)").arg(seed_->value()).arg(k);
+  if (plot_run_ >= 0 && plot_->pointCount(plot_run_) == 0)
+    plot_->renameRun(plot_run_, label);
+  else
+    plot_run_ = plot_->addRun(label, doc_->path());
+  maze_->resetValueRange();
   installSampler();
   if (!paused) runner_->run();
   return true;
@@ -573,16 +821,22 @@ void MainWindow::installSampler() {
   });
   // The robot: drawn on the engine thread, throttled there, the picture sent over queued.
   auto robot = std::make_shared<RobotSampler>(robot_->request());
-  connect(robot.get(), &RobotSampler::frameReady, robot_, &RobotView::setFrame, Qt::QueuedConnection);
+  // Pictures of this graph only: those still queued when another graph opens are dropped.
+  const int gen = view_generation_;
+  connect(robot.get(), &RobotSampler::frameReady, robot_, [this, gen](const RobotFrame& frame) {
+    if (gen == view_generation_) robot_->setFrame(frame);
+  }, Qt::QueuedConnection);
   connect(robot.get(), &RobotSampler::renderFailed, robot_, &RobotView::showRenderError,
           Qt::QueuedConnection);
-  runner_->inspect([this](Graph& g) {
+  runner_->inspect([this, gen](Graph& g) {
     const bool present = RobotSampler::hasSceneSource(g);
-    QMetaObject::invokeMethod(this, [this, present] { onRobotPresence(present); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(this, [this, gen, present] {
+      if (gen == view_generation_) onRobotPresence(present);
+    }, Qt::QueuedConnection);
   });
-  runner_->setSampler([this, sampler, robot, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
+  runner_->setSampler([this, gen, sampler, robot, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
     if (auto snap = sampler->sample(g, loop, settled))
-      QMetaObject::invokeMethod(maze_, [m = maze_, s = *snap] { m->setSnapshot(s); },
+      QMetaObject::invokeMethod(maze_, [this, gen, s = *snap] { if (gen == view_generation_) maze_->setSnapshot(s); },
                                 Qt::QueuedConnection);
     robot->sample(g, loop, settled);
     if (settled) return;
@@ -596,6 +850,7 @@ void MainWindow::installSampler() {
         }
       }, Qt::QueuedConnection);
   });
+  runner_->sampleSettled();
 }
 
 void MainWindow::onRobotPresence(bool present) {
@@ -611,6 +866,7 @@ void MainWindow::onRobotPresence(bool present) {
 }
 
 bool MainWindow::runGoing() const {
+  if (preview_) return false;  // a preview shows the graph; edits go into the next run
   const auto s = runner_->state();
   return s == RunController::State::Running || s == RunController::State::Paused;
 }
@@ -645,12 +901,12 @@ void MainWindow::onEngineEvent(const QString& text) {
   const std::string type = e["type"];
   if (e.contains("refused")) {
     const QString why = QString::fromStdString(e["refused"].get<std::string>());
-    problems_->addItem(tr("run: %1 refused: %2").arg(QString::fromStdString(type), why));
+    addProblem(tr("run: %1 refused: %2").arg(QString::fromStdString(type), why));
     status_->setText(tr("The engine refused a change: %1").arg(why));
     return;
   }
   if (type == "warning") {
-    problems_->addItem(tr("run warning: module '%1': %2")
+    addProblem(tr("run warning: module '%1': %2")
                            .arg(QString::fromStdString(e.value("module", "")),
                                 QString::fromStdString(e.value("message", ""))));
     return;
@@ -704,16 +960,22 @@ void MainWindow::onEpisode(long episode, double ret, long steps, long actions, d
 }
 
 void MainWindow::onRunState(RunController::State s) {
-  const bool loaded = s != RunController::State::Idle;
   run_->setEnabled(s != RunController::State::Running);
   pause_->setEnabled(s == RunController::State::Running);
-  stop_->setEnabled(loaded);
+  stop_->setEnabled(!preview_ && (s == RunController::State::Running || s == RunController::State::Paused));
   step_episode_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
   step_action_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
   if (s == RunController::State::Finished) status_->setText(tr("Run finished."));
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
+  if (runner_->state() == RunController::State::Running && options_.offer_recovery &&
+      QMessageBox::question(this, tr("A run is going on"),
+                            tr("Quit and stop the run after %1 episodes?").arg(runner_->episodesDone())) !=
+          QMessageBox::Yes) {
+    e->ignore();
+    return;
+  }
   if (!maybeSave()) {
     e->ignore();
     return;

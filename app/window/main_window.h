@@ -16,6 +16,8 @@ class QSpinBox;
 class QComboBox;
 class QAction;
 class QMenu;
+class QStackedWidget;
+class QTextBrowser;
 
 namespace skygraph::app {
 
@@ -28,6 +30,8 @@ class MazeView;
 class RobotView;
 class ProbePlot;
 class Probes;
+class StartPage;
+class FindBar;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -54,7 +58,23 @@ class MainWindow : public QMainWindow {
   Inspector* inspector() const { return inspector_; }
   QListWidget* problemsList() const { return problems_; }
 
-  bool openFile(const QString& path);  // problems are listed, never fatal
+  // A graph the engine would refuse opens with its problems listed; a file that cannot be read
+  // or parsed is refused whole (with a dialog when interactive) and the open graph stays.
+  bool openFile(const QString& path);
+  // Why the last openFile() refused its file, for scripts and tests.
+  const QString& lastError() const { return last_error_; }
+  // Where the shipped graphs are, for File > Open and the start page.
+  static QString shippedGraphsDir();
+  void showStartPage();
+  bool startPageShown() const;
+  StartPage* startPage() const { return start_page_; }
+  // The help panel on a node type: its equations, ports and parameters.
+  void showNodeHelp(const QString& type);
+  QTextBrowser* helpText() const { return help_; }
+  // Presentation: fonts, ports and plot labels scaled for a projector.
+  void setPresentation(bool on);
+  bool presentation() const { return presentation_; }
+  static constexpr double kPresentationScale = 1.5;
   // Groups the selected nodes into a new composite `name` (one undo step); an error or empty.
   QString groupSelection(const QString& name);
   // Expands the selected composite instance back into its nodes; an error or empty.
@@ -81,11 +101,20 @@ class MainWindow : public QMainWindow {
   void buildDocks();
   void updateTitle();
   void refreshProblems();
+  void addProblem(const QString& text);
   void writeRecovery();
   void offerRecovery();
   void addRecent(const QString& path);
   void rebuildRecentMenu();
   bool maybeSave();
+  void saveAs();
+  void newGraph();
+  void openDialog();
+  void showShortcuts();
+  void fitToScreen(bool default_size);
+  void applyRunSection();
+  void resetViews();
+  void preview();
   void onEpisode(long episode, double ret, long steps, long actions, double sim, double wall);
   void onRunState(RunController::State s);
   void installSampler();
@@ -113,6 +142,13 @@ class MainWindow : public QMainWindow {
   std::vector<std::string> probe_labels_;  // what the user probed, for this run and the next
   RunController* runner_ = nullptr;
   QLabel* status_ = nullptr;
+  QStackedWidget* central_ = nullptr;
+  QWidget* canvas_page_ = nullptr;
+  FindBar* find_bar_ = nullptr;
+  StartPage* start_page_ = nullptr;
+  QTextBrowser* help_ = nullptr;
+  bool presentation_ = false;
+  QFont base_font_;
   QSpinBox* seed_ = nullptr;
   QSpinBox* episodes_ = nullptr;
   QComboBox* speed_ = nullptr;
@@ -122,6 +158,11 @@ class MainWindow : public QMainWindow {
   int plot_run_ = -1;
   QString theme_ = "light";
   bool from_engine_ = false;  // while the document takes in a change the engine made
+  QString last_error_;
+  // The open graph is loaded paused only to show its maze or robot: Run starts a fresh run.
+  bool preview_ = false;
+  // Bumped when the graph changes: pictures the engine thread sent for the last one are dropped.
+  int view_generation_ = 0;
 };
 
 }  // namespace skygraph::app

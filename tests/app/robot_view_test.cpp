@@ -13,6 +13,8 @@
 
 #include "app/robot/robot_sampler.h"
 #include "app/maze/maze_view.h"
+#include <QWheelEvent>
+
 #include "app/robot/robot_view.h"
 #include "app/run/vector_state.h"
 #include "app/window/main_window.h"
@@ -37,6 +39,20 @@ int bodyPixels(const QImage& img) {
       if (qBlue(c) - qRed(c) >= 18 && qGray(c) < 160) ++n;
     }
   return n;
+}
+
+// The height of the band of rows that hold body pixels: how large the robot is drawn.
+int bodyExtent(const QImage& img) {
+  int lo = img.height(), hi = -1;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QRgb c = img.pixel(x, y);
+      if (qBlue(c) - qRed(c) >= 18 && qGray(c) < 160) {
+        lo = std::min(lo, y);
+        hi = std::max(hi, y);
+      }
+    }
+  return hi - lo;
 }
 
 // Gray limbs: neutral and darker than any lit ground tile, in the middle of the picture.
@@ -84,8 +100,9 @@ class RobotViewTest : public QObject {
     QVERIFY(dock);
     QVERIFY2(!dock->isVisible(), "the Robot dock waits for a graph with a robot");
     QVERIFY(w.openFile(source("graphs/humanoid/stand.json")));
-    QVERIFY(runToEnd(w, 1));
     RobotView* v = w.robotView();
+    v->setRenderSize(QSize(640, 480));  // the bounds below are for this size
+    QVERIFY(runToEnd(w, 1));
     QTRY_VERIFY(v->hasFrame());
     QVERIFY2(dock->isVisible() && !v->visibleRegion().isEmpty() && v->seen(),
              "the Robot dock comes forward for a robot");
@@ -110,6 +127,42 @@ class RobotViewTest : public QObject {
     QVERIFY(v->exportButton()->isEnabled());
     // The view paints the frame: the dock's picture is not blank either.
     QVERIFY(test::luminanceVariance(v->grab().toImage()) > 100);
+  }
+
+  // The frame fills the dock, and the camera follows the robot, orbits as the mouse drags and
+  // zooms with the wheel, before a run and while it is paused.
+  void theCameraOrbitsAndZoomsAndTheFrameFillsTheView() {
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(source("graphs/humanoid/stand.json")));
+    RobotView* v = w.robotView();
+    QTRY_VERIFY_WITH_TIMEOUT(v->hasFrame(), 10000);  // the open graph's start, before any run
+    QWidget* canvas = v->findChild<QWidget*>("robotCanvas");
+    QVERIFY(canvas);
+    QTRY_COMPARE(v->frameImage().size(), canvas->size().boundedTo(QSize(1280, 960)));
+    const QImage before = v->frameImage();
+    const double azimuth = v->request()->azimuth.load();
+    const QPoint c = canvas->rect().center();
+    QTest::mousePress(canvas, Qt::LeftButton, Qt::NoModifier, c);
+    QTest::mouseMove(canvas, c + QPoint(50, 0));
+    QTest::mouseMove(canvas, c + QPoint(100, 20));
+    QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier, c + QPoint(100, 20));
+    QVERIFY(std::abs(v->request()->azimuth.load() - (azimuth - 40.0)) < 1e-9);
+    QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != before, 10000);
+    const QImage turned = v->frameImage();
+    QWheelEvent in(QPointF(c), canvas->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 240), Qt::NoButton,
+                   Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(canvas, &in);
+    QVERIFY(std::abs(v->request()->zoom.load() - 0.81) < 1e-9);
+    QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != turned, 10000);
+    // Closer: the robot's body spans more of the picture.
+    const int near = bodyExtent(v->frameImage()), far = bodyExtent(turned);
+    QVERIFY2(near > far, qPrintable(QString("%1 vs %2 px").arg(near).arg(far)));
+    QTest::mouseDClick(canvas, Qt::LeftButton, Qt::NoModifier, c);
+    QCOMPARE(v->request()->zoom.load(), 1.0);
+    QCOMPARE(v->request()->azimuth.load(), azimuth);
   }
 
   void exportWritesAPngOfTheFrameAtTheSizeAskedFor() {
@@ -275,7 +328,7 @@ class RobotViewTest : public QObject {
       w.runner()->run();
       if (!QTest::qWaitFor([&] { return finished.count() == episodes; }, 60000)) return -1.0;
       QTest::qWait(100);
-      live_frames = frames.count() - 1;  // all but the settled one at the end
+      live_frames = frames.count() - 2;  // all but the settled ones at the start and the end
       return episodes / finished.last().at(5).toDouble();  // the run's wall time
     };
     double shown = 0, closed = 0;

@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QPainter>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTimer>
 #include <QUndoStack>
 #include <chrono>
@@ -119,6 +120,22 @@ int main(int argc, char** argv) {
   while (finished.count() < episodes) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
   tick.stop();
 
+  // A graph of 10,000 nodes opened in the window as a user opens a file (read, problems, the
+  // paused preview run, canvas items) and fitted; the bound is 2 s.
+  QTemporaryDir tmp;
+  const QString huge_file = tmp.filePath("huge.json");
+  std::ofstream(huge_file.toStdString()) << bigGraph(10000, 10000).dump(2);
+  app::MainWindow hw(reg, {.offer_recovery = false, .restore_settings = false});
+  hw.resize(1600, 1000);
+  hw.show();
+  QCoreApplication::processEvents();
+  t.restart();
+  const bool huge_ok = hw.openFile(huge_file);
+  hw.view()->fitAll();
+  QCoreApplication::processEvents();
+  const double huge_ms = t.nsecsElapsed() / 1e6;
+
+  std::printf("window: 10000 nodes opened and fitted in %.0f ms (%s)\n", huge_ms, huge_ok ? "ok" : "refused");
   std::printf("canvas: %d nodes, %d links loaded in %.1f ms (%zu problems); repaint at 1920x1080 "
               "%.2f ms\n",
               static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
@@ -127,7 +144,7 @@ int main(int argc, char** argv) {
               "(%.0f%%); longest GUI frame during the run %.1f ms\n",
               episodes, attached, bare, 100 * attached / bare, longest_ms);
   if (!json_file.empty()) {
-    Json out = {{"load_ms", load_ms}, {"repaint_ms", repaint_ms}, {"episodes_per_s_app", attached},
+    Json out = {{"load_ms", load_ms}, {"open_10000_ms", huge_ms}, {"repaint_ms", repaint_ms}, {"episodes_per_s_app", attached},
                 {"episodes_per_s_bare", bare}, {"longest_frame_ms", longest_ms}};
     std::ofstream(json_file) << out.dump(2) << "\n";
   }

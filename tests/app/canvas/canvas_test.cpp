@@ -201,6 +201,11 @@ void CanvasTest::droppingOnEmptyCanvasCancels() {
   QSignalSpy refused(scene_.get(), &GraphScene::linkRefused);
   const int items = scene_->items().size();
   drag(portPos("walk.state"), viewPos({600, 400}));
+  // The quick add offers a linked node there; closed without a choice, nothing changes.
+  QPointer<Palette> quick = view_->quickAdd();
+  QVERIFY(quick);
+  quick->close();
+  QTRY_VERIFY(!quick);
   QVERIFY(doc_->links().empty());
   QCOMPARE(refused.count(), 0);
   QCOMPARE(scene_->items().size(), items);  // the rubber band is gone
