@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
+#include <limits>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -22,7 +24,7 @@ using namespace skygraph;
 const char* kUsage =
     "usage:\n"
     "  skygraph-run run GRAPH [--episodes N] [--seed S] [--out DIR] [--set NAME=VALUE ...]\n"
-    "                         [--checkpoint-every N] [--keep-checkpoints N]\n"
+    "                         [--checkpoint-every N] [--keep-checkpoints N] [--max-modules N]\n"
     "      Runs GRAPH headless and writes a run directory (default runs/<graph>-<time>):\n"
     "      graph.json, run.json, episodes.csv, events.jsonl, checkpoints/.\n"
     "  skygraph-run resume DIR [--episodes N]\n"
@@ -35,36 +37,46 @@ const char* kUsage =
     "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
     "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
     "      T seconds on instead of frames spread over the episode.\n"
-    "  skygraph-run validate GRAPH [--set NAME=VALUE ...]\n"
+    "  skygraph-run validate GRAPH [--set NAME=VALUE ...] [--max-modules N]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
     "      Lists the node types with their ports and parameters.\n"
     "  skygraph-run --version | --help\n"
-    "exit codes: 0 done, 2 bad input, 3 failure while running, 130 interrupted\n";
+    "      --max-modules: the most modules a graph may have once composites are expanded\n"
+    "      (default 1000000).\n"
+    "exit codes: 0 done, 2 bad input, 3 failure while running (a write error too),\n"
+    "            130 interrupted\n";
 
 int usage(const std::string& problem) {
   std::cerr << "skygraph-run: " << problem << "\n\n" << kUsage;
   return kExitBadInput;
 }
 
-bool parseLong(const std::string& s, long min, long& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0' || v < min) return false;
+// Digits only: no sign, no spaces, nothing after; strtol would take " 5" and "+5", and a cast
+// would wrap 4294967296 to 0.
+bool parseCount(const std::string& s, std::uint64_t max, std::uint64_t& out) {
+  if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v > max) return false;
   out = v;
   return true;
 }
 
-bool parseSeed(const std::string& s, std::uint64_t& out) {
-  if (s.empty() || s[0] == '-') return false;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0') return false;
-  out = v;
+bool parseLong(const std::string& s, long min, long max, long& out) {
+  std::uint64_t v = 0;
+  if (!parseCount(s, static_cast<std::uint64_t>(max), v) || static_cast<long>(v) < min) return false;
+  out = static_cast<long>(v);
   return true;
+}
+
+bool parseLong(const std::string& s, long min, long& out) {
+  return parseLong(s, min, std::numeric_limits<long>::max(), out);
+}
+
+bool parseSeed(const std::string& s, std::uint64_t& out) {
+  return parseCount(s, std::numeric_limits<std::uint64_t>::max(), out);
 }
 
 struct Args {
@@ -75,6 +87,7 @@ struct Args {
   std::vector<std::pair<std::string, std::string>> sets;
   long checkpoint_every = 0;
   long keep_checkpoints = 3;
+  long max_modules = 1000000;
   bool json = false;
   double fps = 10;
   std::string frames = "frames";
@@ -99,7 +112,7 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       has_value = true;
     }
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-      return "unknown option '" + name + "' for this command";
+      return "unknown option '" + escapeControl(name) + "' for this command";
     if (name == "--json") {
       r.json = true;
       continue;
@@ -110,33 +123,40 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
     }
     long n = 0;
     if (name == "--episodes") {
-      if (!parseLong(value, 1, n)) return "--episodes needs a whole number >= 1, not '" + value + "'";
+      if (!parseLong(value, 1, n)) return "--episodes needs a whole number >= 1, not '" + escapeControl(value) + "'";
       r.episodes = n;
     } else if (name == "--seed") {
       std::uint64_t seed = 0;
-      if (!parseSeed(value, seed)) return "--seed needs a whole number >= 0, not '" + value + "'";
+      if (!parseSeed(value, seed)) return "--seed needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.seed = seed;
     } else if (name == "--out") {
       if (value.empty()) return "--out needs a directory";
       r.out = value;
     } else if (name == "--checkpoint-every") {
-      if (!parseLong(value, 0, n)) return "--checkpoint-every needs a whole number >= 0";
+      if (!parseLong(value, 0, n))
+        return "--checkpoint-every needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.checkpoint_every = n;
     } else if (name == "--keep-checkpoints") {
-      if (!parseLong(value, 1, n)) return "--keep-checkpoints needs a whole number >= 1";
+      if (!parseLong(value, 1, 1000000, n))
+        return "--keep-checkpoints needs a whole number from 1 to 1000000, not '" +
+               escapeControl(value) + "'";
       r.keep_checkpoints = n;
+    } else if (name == "--max-modules") {
+      if (!parseLong(value, 1, n))
+        return "--max-modules needs a whole number >= 1, not '" + escapeControl(value) + "'";
+      r.max_modules = n;
     } else if (name == "--fps") {
       char* end = nullptr;
       const double f = std::strtod(value.c_str(), &end);
       if (value.empty() || *end != '\0' || !(f > 0) || f > 1000)
-        return "--fps needs a number in (0, 1000], not '" + value + "'";
+        return "--fps needs a number in (0, 1000], not '" + escapeControl(value) + "'";
       r.fps = f;
     } else if (name == "--draw") {
       std::stringstream list(value);
       std::string item;
       while (std::getline(list, item, ',')) {
         if (!parseLong(item, 0, n))
-          return "--draw needs episode numbers >= 0 separated by commas, not '" + value + "'";
+          return "--draw needs episode numbers >= 0 separated by commas, not '" + escapeControl(value) + "'";
         r.draw.push_back(n);
       }
       if (r.draw.empty()) return "--draw needs at least one episode number";
@@ -144,14 +164,14 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       char* end = nullptr;
       const double t = std::strtod(value.c_str(), &end);
       if (value.empty() || *end != '\0' || !(t >= 0) || !std::isfinite(t))
-        return "--sheet-from needs a time in seconds >= 0, not '" + value + "'";
+        return "--sheet-from needs a time in seconds >= 0, not '" + escapeControl(value) + "'";
       r.sheet_from = t;
     } else if (name == "--frames") {
       if (value.empty()) return "--frames needs a directory";
       r.frames = value;
     } else if (name == "--set") {
       const auto eq = value.find('=');
-      if (eq == std::string::npos || eq == 0) return "--set needs NAME=VALUE, not '" + value + "'";
+      if (eq == std::string::npos || eq == 0) return "--set needs NAME=VALUE, not '" + escapeControl(value) + "'";
       r.sets.emplace_back(value.substr(0, eq), value.substr(eq + 1));
     }
   }
@@ -188,10 +208,11 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (cmd == "validate") {
-    if (auto e = parseArgs(rest, {"--set"}, args); !e.empty()) return usage(e);
+    if (auto e = parseArgs(rest, {"--set", "--max-modules"}, args); !e.empty()) return usage(e);
     if (args.positional.size() != 1) return usage("validate needs exactly one GRAPH file");
     LoadOptions lo;
     lo.sets = args.sets;
+    lo.max_modules = args.max_modules;
     LoadResult r = loadGraphFile(args.positional[0], registry, lo);
     if (!r.ok()) {
       std::cerr << formatProblems(r.problems);
@@ -205,7 +226,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "run") {
     if (auto e = parseArgs(rest, {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
-                                  "--keep-checkpoints"},
+                                  "--keep-checkpoints", "--max-modules"},
                            args);
         !e.empty())
       return usage(e);
@@ -218,6 +239,7 @@ int main(int argc, char** argv) {
     o.sets = args.sets;
     o.checkpoint_every = args.checkpoint_every;
     o.keep_checkpoints = static_cast<int>(args.keep_checkpoints);
+    o.max_modules = args.max_modules;
     o.progress = isatty(STDOUT_FILENO);
     o.arguments = all;
     installInterruptHandlers();
@@ -249,5 +271,5 @@ int main(int argc, char** argv) {
     return resumeRun(args.positional[0], args.episodes, isatty(STDOUT_FILENO), registry, std::cout,
                      std::cerr);
   }
-  return usage("unknown command '" + cmd + "'");
+  return usage("unknown command '" + escapeControl(cmd) + "'");
 }

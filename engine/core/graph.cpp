@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <unordered_map>
 
 #include "engine/core/link_check.h"
 
@@ -43,13 +44,13 @@ Module& Graph::add(std::unique_ptr<Module> module, const std::string& id) {
   module->graph_ = this;
   module->rng_ = Rng::forModule(seed_, id);
   modules_.push_back(std::move(module));
+  by_id_[id] = modules_.back().get();
   return *modules_.back();
 }
 
 Module* Graph::find(std::string_view id) const {
-  for (const auto& m : modules_)
-    if (m->id() == id) return m.get();
-  return nullptr;
+  const auto it = by_id_.find(std::string(id));
+  return it == by_id_.end() ? nullptr : it->second;
 }
 
 void Graph::remove(std::string_view id) {
@@ -63,6 +64,7 @@ void Graph::remove(std::string_view id) {
       ++it;
     }
   }
+  by_id_.erase(m->id());
   std::erase_if(modules_, [m](const auto& p) { return p.get() == m; });
 }
 
@@ -74,9 +76,11 @@ PortBase* Graph::findPort(std::string_view label) const {
 }
 
 std::optional<std::string> Graph::connect(PortBase& from, PortBase& to) {
-  for (const Link& l : links_)
-    if (l.from == &from && l.to == &to)
-      return "'" + from.label() + "' and '" + to.label() + "' are already linked";
+  // Through the shorter peer list: a signal may feed 100,000 slots, each slot has a few links.
+  const bool via_to = to.peers().size() <= from.peers().size();
+  const auto& peers = via_to ? to.peers() : from.peers();
+  if (std::find(peers.begin(), peers.end(), via_to ? &from : &to) != peers.end())
+    return "'" + from.label() + "' and '" + to.label() + "' are already linked";
   LinkEnd f{from.label(), &from.spec(), static_cast<int>(from.peers().size())};
   LinkEnd t{to.label(), &to.spec(), static_cast<int>(to.peers().size())};
   if (auto err = checkLink(f, t)) return err;
@@ -210,27 +214,46 @@ void Graph::publishNote(const Module& m, const std::string& message) {
 }
 
 void Graph::resetAll() {
-  // Depth-first over data links, sources first; a cycle of pulls falls back to file order.
+  // Depth-first over data links, sources first; a cycle of pulls falls back to file order. With
+  // an explicit stack, so that a chain of 100,000 modules cannot overflow the call stack.
+  std::unordered_map<const Module*, size_t> index;
+  index.reserve(modules_.size());
+  for (size_t i = 0; i < modules_.size(); ++i) index[modules_[i].get()] = i;
   std::vector<int> state(modules_.size(), 0);  // 0 new, 1 in progress, 2 done
-  auto index = [this](const Module* m) {
-    for (size_t i = 0; i < modules_.size(); ++i)
-      if (modules_[i].get() == m) return i;
-    return modules_.size();
+  struct Frame {
+    size_t module;
+    size_t port = 0;
+    size_t peer = 0;
   };
-  std::function<void(size_t)> visit = [&](size_t i) {
-    if (state[i] != 0) return;
-    state[i] = 1;
-    for (PortBase* p : modules_[i]->ports()) {
-      if (p->kind() != PortKind::DataIn) continue;
-      for (PortBase* src : p->peers()) {
-        const size_t j = index(&src->owner());
-        if (j < modules_.size() && state[j] == 0) visit(j);
+  std::vector<Frame> stack;
+  for (size_t root = 0; root < modules_.size(); ++root) {
+    if (state[root] != 0) continue;
+    state[root] = 1;
+    stack.push_back({root});
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      const auto& ports = modules_[f.module]->ports();
+      bool descended = false;
+      while (f.port < ports.size() && !descended) {
+        PortBase* p = ports[f.port];
+        if (p->kind() != PortKind::DataIn || f.peer >= p->peers().size()) {
+          ++f.port;
+          f.peer = 0;
+          continue;
+        }
+        const auto it = index.find(&p->peers()[f.peer++]->owner());
+        if (it != index.end() && state[it->second] == 0) {
+          state[it->second] = 1;
+          stack.push_back({it->second});
+          descended = true;
+        }
       }
+      if (descended) continue;
+      modules_[f.module]->reset();
+      state[f.module] = 2;
+      stack.pop_back();
     }
-    modules_[i]->reset();
-    state[i] = 2;
-  };
-  for (size_t i = 0; i < modules_.size(); ++i) visit(i);
+  }
 }
 
 std::optional<std::filesystem::path> Graph::outputPath(const std::string& relative,

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -114,6 +115,8 @@ class Graph {
   const NodeRegistry& registry_;
   std::uint64_t seed_;
   std::vector<std::unique_ptr<Module>> modules_;
+  // find() by hash: a graph of 100,000 modules loads in linear time.
+  std::unordered_map<std::string, Module*> by_id_;
   std::vector<Link> links_;
   std::vector<GraphListener*> listeners_;
   mutable std::mutex pending_mutex_;

@@ -39,8 +39,8 @@ void PortBase::link(PortBase& from, PortBase& to) {
 }
 
 void PortBase::unlink(PortBase& from, PortBase& to) {
-  std::erase(from.peers_, &to);
-  std::erase(to.peers_, &from);
+  eraseLastMatch(from.peers_, [&](const PortBase* p) { return p == &to; });
+  eraseLastMatch(to.peers_, [&](const PortBase* p) { return p == &from; });
   from.onUnlink(to);
   to.onUnlink(from);
 }

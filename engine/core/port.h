@@ -28,6 +28,20 @@ struct PortSpec {
   bool required = false;  // an in-port that must be linked before the graph can run
 };
 
+// Removes the last element that matches (a port links to a peer at most once). From the back,
+// because a graph unlinks in the reverse order it linked: then each removal is O(1), and tearing
+// down a port with 100,000 links is linear, not quadratic.
+template <class V, class Pred>
+void eraseLastMatch(V& v, Pred match) {
+  for (auto it = v.end(); it != v.begin();) {
+    --it;
+    if (match(*it)) {
+      v.erase(it);
+      return;
+    }
+  }
+}
+
 class PortBase {
  public:
   PortBase(Module* owner, PortKind kind, TypeId type, std::string name, std::string help,
@@ -131,7 +145,7 @@ class MultiInPort final : public PortBase {
  protected:
   void onLink(PortBase& peer) override { sources_.push_back(static_cast<OutPort<T>*>(&peer)); }
   void onUnlink(PortBase& peer) override {
-    std::erase(sources_, static_cast<OutPort<T>*>(&peer));
+    eraseLastMatch(sources_, [&](const OutPort<T>* q) { return q == &peer; });
   }
 
  private:
@@ -202,7 +216,7 @@ class SignalBase : public PortBase {
     targets_.push_back({slot->invoker(), slot});
   }
   void onUnlink(PortBase& peer) override {
-    std::erase_if(targets_, [&](const Target& t) { return t.slot == &peer; });
+    eraseLastMatch(targets_, [&](const Target& t) { return t.slot == &peer; });
   }
   void emitErased(const void* payload) const {
     // The single-link case, the common one, skips the loop's bounds loads.

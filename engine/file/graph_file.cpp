@@ -182,8 +182,9 @@ class Loader {
       return nullptr;
     }
     std::string why;
-    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= 1000u
-                                             : v.get<std::int64_t>() <= 1000;
+    // Compared as the 64-bit number it is: narrowed to int first, -4294967295 would read as 1.
+    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() >= 1u && v.get<std::uint64_t>() <= 1000u
+                                             : v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= 1000;
     if (!fits) {
       problemAt(f, "/skygraph", "unknown format version " + v.dump() +
                                     " (this build reads versions 1 to " +
@@ -284,8 +285,23 @@ class Loader {
                                  ")");
         continue;
       }
-      Json value = Json::parse(text, nullptr, false);
-      if (value.is_discarded()) value = text;  // a bare word is a string
+      // Through the same reader as files, with the same limits: nesting, size, UTF-8.
+      JsonSource src;
+      JsonError error;
+      Json value;
+      if (parseJsonSource(text, options_.limits, src, error)) {
+        value = std::move(src.value);
+      } else if (error.message.rfind("nested too deep", 0) == 0 ||
+                 error.message.rfind("file too large", 0) == 0 ||
+                 error.message.rfind("invalid UTF-8", 0) == 0) {
+        problem(nullptr, {}, "--set " + name + ": " + error.message);
+        continue;
+      } else if (!isValidUtf8(text)) {
+        problem(nullptr, {}, "--set " + name + ": the value is not valid UTF-8");
+        continue;
+      } else {
+        value = text;  // a bare word is a string
+      }
       it->second.value = value;
       it->second.file = nullptr;
       it->second.pointer = "--set " + name;
@@ -400,6 +416,7 @@ class Loader {
                     param_what);
       }
     }
+    if (too_many_) return;
     if (scope_doc.contains("links")) {
       const Json& links = scope_doc["links"];
       if (!links.is_array()) {
@@ -414,6 +431,14 @@ class Loader {
   void buildNode(const SourceFile& f, const std::string& p, const Json& node,
                  const std::string& prefix, const ParamScope& params, Scope& scope,
                  std::vector<std::string>& stack, const char* param_what) {
+    if (too_many_) return;
+    if (++instantiated_ > options_.max_modules) {
+      too_many_ = true;
+      problemAt(f, p, "the graph has more than " + std::to_string(options_.max_modules) +
+                          " modules once its composites are expanded (the limit; raise it with "
+                          "--max-modules)");
+      return;
+    }
     if (!node.is_object()) {
       problemAt(f, p, "a node must be an object with \"id\" and \"type\"");
       return;
@@ -615,8 +640,10 @@ class Loader {
     }
     auto it = scope.find(node);
     if (it == scope.end()) {
+      // A suggestion from a scope of thousands would make a file of bad links quadratic.
       std::vector<std::string> names;
-      for (const auto& [n, e] : scope) names.push_back(n);
+      if (scope.size() <= 1000)
+        for (const auto& [n, e] : scope) names.push_back(n);
       problemAt(f, pointer, "link to a missing node '" + node + "'" + didYouMean(node, names));
       return {};
     }
@@ -733,6 +760,8 @@ class Loader {
   std::set<const PortBase*> meant_links_;
   std::map<const Module*, std::pair<const SourceFile*, std::string>> node_places_;
   std::unique_ptr<Graph> graph_;
+  long instantiated_ = 0;
+  bool too_many_ = false;
 };
 
 }  // namespace

@@ -30,6 +30,9 @@ struct LoadOptions {
   std::uint64_t seed = 1;
   int max_library_depth = 8;   // library files that name further libraries
   int max_composite_depth = 32;
+  // Nodes instantiated in all, composites flattened: composites that each instantiate the next
+  // twice would otherwise make 2^depth modules from a file of a few lines.
+  long max_modules = 1000000;
   JsonLimits limits;
 };
 

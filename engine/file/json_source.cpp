@@ -28,6 +28,43 @@ std::string pointerToken(std::string_view key) {
   return s;
 }
 
+size_t utf8Length(std::string_view text, size_t i) {
+  const auto lead = static_cast<unsigned char>(text[i]);
+  if (lead < 0x80) return 1;
+  size_t more = 0;
+  unsigned cp = 0;
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    more = 1;
+    cp = lead & 0x1Fu;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    more = 2;
+    cp = lead & 0x0Fu;
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    more = 3;
+    cp = lead & 0x07u;
+  } else {
+    return 0;
+  }
+  if (i + more >= text.size()) return 0;
+  for (size_t k = 1; k <= more; ++k) {
+    const auto b = static_cast<unsigned char>(text[i + k]);
+    if ((b & 0xC0u) != 0x80u) return 0;
+    cp = (cp << 6) | (b & 0x3Fu);
+  }
+  const unsigned min = more == 1 ? 0x80 : more == 2 ? 0x800 : 0x10000;
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return more + 1;
+}
+
+bool isValidUtf8(std::string_view text) {
+  for (size_t i = 0; i < text.size();) {
+    const size_t n = utf8Length(text, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
 namespace {
 
 struct Failure {
@@ -205,6 +242,20 @@ class Reader {
     }
   }
 
+  void appendUtf8Sequence(std::string& s) {
+    const size_t n = utf8Length(text_, i_);
+    if (n == 0)
+      fail("invalid UTF-8 in a string (byte " + hexByte(static_cast<unsigned char>(peek())) +
+           "; a file must be UTF-8)");
+    s.append(text_.substr(i_, n));
+    for (size_t k = 0; k < n; ++k) advance();
+  }
+
+  static std::string hexByte(unsigned b) {
+    static const char* kHex = "0123456789ABCDEF";
+    return std::string("0x") + kHex[(b >> 4) & 15] + kHex[b & 15];
+  }
+
   std::string parseString() {
     const SourcePos start = pos();
     advance();  // opening quote
@@ -219,6 +270,10 @@ class Reader {
         return s;
       }
       if (static_cast<unsigned char>(c) < 0x20) fail("control character inside a string");
+      if (static_cast<unsigned char>(c) >= 0x80) {
+        appendUtf8Sequence(s);
+        continue;
+      }
       if (c != '\\') {
         s += c;
         advance();

@@ -41,6 +41,11 @@ struct JsonError {
 bool parseJsonSource(std::string_view text, const JsonLimits& limits, JsonSource& out,
                      JsonError& error);
 
+// The length of the UTF-8 character at text[i] (RFC 3629: no overlong forms, no surrogates,
+// nothing past U+10FFFF), or 0 when the bytes there are no valid UTF-8.
+size_t utf8Length(std::string_view text, size_t i);
+bool isValidUtf8(std::string_view text);
+
 // JSON pointer escaping of one reference token ('~' -> "~0", '/' -> "~1").
 std::string pointerToken(std::string_view key);
 

@@ -300,6 +300,7 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
              std::ostream& err) {
   LoadOptions lo;
   lo.sets = o.sets;
+  lo.max_modules = o.max_modules;
   LoadResult loaded = loadGraphFile(o.graph_file, registry, lo);
   if (!loaded.ok()) {
     err << formatProblems(loaded.problems);

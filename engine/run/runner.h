@@ -24,6 +24,7 @@ struct RunOptions {
   std::vector<std::pair<std::string, std::string>> sets;
   long checkpoint_every = 0;           // episodes; 0: only at the end and on interrupt
   int keep_checkpoints = 3;
+  long max_modules = 1000000;          // see LoadOptions::max_modules
   bool progress = false;               // a progress line (for terminals)
   std::vector<std::string> arguments;  // recorded in run.json
 };

@@ -20,3 +20,6 @@ endif()
 add_executable(bench_humanoid bench_humanoid.cpp)
 target_link_libraries(bench_humanoid PRIVATE skygraph_nodes)
 target_compile_definitions(bench_humanoid PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(bench_load bench_load.cpp)
+target_link_libraries(bench_load PRIVATE skygraph_nodes)

@@ -413,10 +413,153 @@ INSTANTIATE_TEST_SUITE_P(
                 "--draw needs episode numbers >= 0 separated by commas, not '-2'"},
         BadArgs{"sheet_from_negative",
                 {"render", tutorialGraph(), "--sheet-from", "-1"},
-                "--sheet-from needs a time in seconds >= 0, not '-1'"}),
+                "--sheet-from needs a time in seconds >= 0, not '-1'"},
+        BadArgs{"seed_leading_space",
+                {"run", tutorialGraph(), "--seed", " 5"},
+                "--seed needs a whole number >= 0, not ' 5'"},
+        BadArgs{"seed_plus", {"run", tutorialGraph(), "--seed", "+5"}, "--seed needs a whole number >= 0, not '+5'"},
+        BadArgs{"seed_past_64_bits",
+                {"run", tutorialGraph(), "--seed", "18446744073709551616"},
+                "--seed needs a whole number >= 0, not '18446744073709551616'"},
+        BadArgs{"episodes_trailing_space",
+                {"run", tutorialGraph(), "--episodes", "5 "},
+                "--episodes needs a whole number >= 1, not '5 '"},
+        BadArgs{"keep_checkpoints_wraps_to_zero",
+                {"run", tutorialGraph(), "--keep-checkpoints", "4294967296"},
+                "--keep-checkpoints needs a whole number from 1 to 1000000, not '4294967296'"},
+        BadArgs{"keep_checkpoints_zero",
+                {"run", tutorialGraph(), "--keep-checkpoints", "0"},
+                "--keep-checkpoints needs a whole number from 1 to 1000000, not '0'"},
+        BadArgs{"max_modules_zero",
+                {"validate", tutorialGraph(), "--max-modules", "0"},
+                "--max-modules needs a whole number >= 1, not '0'"},
+        BadArgs{"escape_sequence_in_an_argument",
+                {"validate", tutorialGraph(), "--\x1b]0;owned\x07"},
+                "unknown option '--\\x1b]0;owned\\x07' for this command"}),
     [](const ::testing::TestParamInfo<BadArgs>& param_info) {
       return std::string(param_info.param.name);
     });
+
+// Strings, numbers and sizes that a hostile file can choose.
+
+TEST(BadGraphFile, InvalidUtf8IsRefusedWithItsPlace) {
+  for (const char* bytes : {"\xff", "\xc0\xaf", "\xed\xa0\x80", "\xe2\x82", "\xf4\x90\x80\x80"}) {
+    const std::string text = std::string("{\"skygraph\": 1,\n  \"name\": \"ab") + bytes +
+                             "\",\n  \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}]}";
+    const LoadResult r = loadGraphText(text, "utf8.json", ".", test::registry());
+    ASSERT_FALSE(r.ok());
+    ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+    EXPECT_EQ(r.problems[0].format().substr(0, 47), "utf8.json:2:14: malformed JSON: invalid UTF-8 i")
+        << r.problems[0].format();
+  }
+  // Valid multi-byte text is kept as it is.
+  const LoadResult ok = loadGraphText(
+      "{\"skygraph\": 1, \"name\": \"Lab \xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96\",\n"
+      " \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}]}",
+      "utf8.json", ".", test::registry());
+  ASSERT_TRUE(ok.ok()) << formatProblems(ok.problems);
+  EXPECT_EQ(ok.name, "Lab \xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96");
+}
+
+TEST(BadGraphFile, FormatVersionIsComparedAsTheWholeNumber) {
+  for (const char* v : {"-4294967295", "4294967297", "0", "-1"}) {
+    const std::string text = std::string("{\"skygraph\": ") + v +
+                             ", \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}]}";
+    const LoadResult r = loadGraphText(text, "v.json", ".", test::registry());
+    ASSERT_FALSE(r.ok()) << v;
+    ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+    EXPECT_NE(r.problems[0].message.find(std::string("unknown format version ") + v),
+              std::string::npos)
+        << r.problems[0].format();
+  }
+}
+
+// A loop and `n` counters, each ticked by the loop's control step.
+std::string wideGraph(int n) {
+  std::string text = "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}";
+  for (int i = 0; i < n; ++i) text += ",\n{\"id\": \"c" + std::to_string(i) + "\", \"type\": \"Counter\"}";
+  text += "], \"links\": [";
+  for (int i = 0; i < n; ++i)
+    text += std::string(i ? ",\n" : "") + "{\"from\": \"loop.control_step\", \"to\": \"c" +
+            std::to_string(i) + ".tick\"}";
+  return text + "]}";
+}
+
+TEST(BadGraphFile, AHundredThousandNodesLoadAndLinkRight) {
+  // Timed in tests/bench/bench_load.cpp; here, that a graph this big is built right.
+  const LoadResult r = loadGraphText(wideGraph(100000), "wide.json", ".", test::registry());
+  ASSERT_TRUE(r.ok()) << formatProblems(r.problems);
+  EXPECT_EQ(r.graph->modules().size(), 100001u);
+  EXPECT_EQ(r.graph->links().size(), 100000u);
+  EXPECT_EQ(r.graph->find("c99999")->typeName(), "Counter");
+  EXPECT_EQ(r.graph->findPort("loop.control_step")->peers().size(), 100000u);
+  // A duplicate far from the first is still found.
+  std::string dup = wideGraph(1000);
+  dup.insert(dup.find("], \"links\""), ",\n{\"id\": \"c3\", \"type\": \"Counter\"}");
+  const LoadResult d = loadGraphText(dup, "dup.json", ".", test::registry());
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(formatProblems(d.problems).find("duplicate node id 'c3'"), std::string::npos);
+}
+
+// Composites C0 .. C<depth-1>, each instantiating the next twice: 2^depth counters.
+std::string doublingComposites(int depth) {
+  std::string comps;
+  for (int i = 0; i < depth; ++i) {
+    const std::string inner = i + 1 < depth ? "C" + std::to_string(i + 1) : "Counter";
+    comps += std::string(i ? ", " : "") + "\"C" + std::to_string(i) + "\": {\"nodes\": [{\"id\": \"a\", \"type\": \"" +
+             inner + "\"}, {\"id\": \"b\", \"type\": \"" + inner + "\"}]}";
+  }
+  return "{\"skygraph\": 1, \"composites\": {" + comps +
+         "},\n \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}, {\"id\": \"x\", \"type\": \"C0\"}]}";
+}
+
+TEST(BadGraphFile, NestedCompositesStopAtTheModuleLimit) {
+  EXPECT_EQ(LoadOptions{}.max_modules, 1000000);
+  LoadOptions o;
+  o.max_modules = 5000;
+  // 2^24 modules from a few lines: refused after the limit, with one problem.
+  const LoadResult r = loadGraphText(doublingComposites(24), "bomb.json", ".", test::registry(), o);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+  EXPECT_NE(r.problems[0].message.find("the graph has more than 5000 modules once its composites "
+                                       "are expanded (the limit; raise it with --max-modules)"),
+            std::string::npos)
+      << r.problems[0].format();
+  // Under the limit it loads.
+  const LoadResult small = loadGraphText(doublingComposites(10), "ok.json", ".", test::registry(), o);
+  ASSERT_TRUE(small.ok()) << formatProblems(small.problems);
+  EXPECT_EQ(small.graph->modules().size(), 1025u);
+}
+
+TEST(BadGraphFile, SetValuesObeyTheLimitsOfFiles) {
+  LoadOptions o;
+  o.sets = {{"slip", std::string(6000, '[') + std::string(6000, ']')}};
+  const fs::path chain = test::sourceDir() / "graphs/tutorial/chain_walk.json";
+  LoadResult r = loadGraphFile(chain, test::registry(), o);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+  EXPECT_EQ(r.problems[0].message, "--set slip: nested too deep (more than 64 levels)");
+  o.sets = {{"slip", "ab\xff"}};
+  r = loadGraphFile(chain, test::registry(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(formatProblems(r.problems).find("--set slip: the value is not valid UTF-8"),
+            std::string::npos)
+      << formatProblems(r.problems);
+}
+
+TEST(BadGraphCli, ControlCharactersFromFilesAreEscapedInMessages) {
+  const fs::path dir = test::freshDir("bad-graph-escape");
+  const fs::path file = dir / "esc.json";
+  std::ofstream(file) << "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"},\n"
+                         " {\"id\": \"x\", \"type\": \"\\u001b]0;owned\\u0007\\u001b[2J\\u009b31m\"}]}";
+  const CliResult r = runCli({"validate", file.string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x07'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("\xc2\x9b"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown node type '\\x1b]0;owned\\x07\\x1b[2J\\u009b31m'"), std::string::npos)
+      << r.err;
+}
 
 }  // namespace
 }  // namespace skygraph
