@@ -11,8 +11,11 @@ add_library(skygraph_engine
   file/json_source.cpp
   file/problems.cpp
   file/graph_file.cpp
+  file/input_file.cpp
   run/episode_loop.cpp
   run/atomic_file.cpp
+  run/checkpoint.cpp
+  run/run_directory.cpp
   run/runner.cpp
   run/core_nodes.cpp
 )

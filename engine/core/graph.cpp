@@ -5,6 +5,8 @@
 #include <unordered_map>
 
 #include "engine/core/link_check.h"
+#include "engine/run/atomic_file.h"
+#include "engine/run/run_directory.h"
 
 namespace skygraph {
 
@@ -256,23 +258,45 @@ void Graph::resetAll() {
   }
 }
 
+std::optional<std::string> runOutputProblem(const std::string& name) {
+  const std::filesystem::path p(name);
+  if (name.empty() || p.is_absolute() || p.has_root_name())
+    return "'" + name + "' must be a relative path inside the run directory";
+  const std::filesystem::path normal = p.lexically_normal();
+  for (const auto& part : normal)
+    if (part == "..") return "'" + name + "' leaves the run directory";
+  if (normal.empty() || *normal.begin() == "." || normal.filename().empty() ||
+      isRunDirectoryName(normal.begin()->string()))
+    return "'" + name + "' is a file or folder of the run itself (graph.json, run.json, "
+           "episodes.csv, events.jsonl, checkpoints/, run.lock); choose another name";
+  return std::nullopt;
+}
+
 std::optional<std::filesystem::path> Graph::outputPath(const std::string& relative,
                                                        std::string& why) const {
-  const std::filesystem::path p(relative);
   if (run_dir_.empty()) {
     why = "there is no run directory to write '" + relative + "' into";
     return std::nullopt;
   }
-  if (relative.empty() || p.is_absolute() || p.has_root_name()) {
-    why = "'" + relative + "' must be a relative path inside the run directory";
+  if (auto problem = runOutputProblem(relative)) {
+    why = *problem;
     return std::nullopt;
   }
-  for (const auto& part : p.lexically_normal())
-    if (part == "..") {
-      why = "'" + relative + "' leaves the run directory";
-      return std::nullopt;
-    }
-  return run_dir_ / p.lexically_normal();
+  return run_dir_ / std::filesystem::path(relative).lexically_normal();
+}
+
+std::optional<std::filesystem::path> Graph::writeOutput(const std::string& relative,
+                                                        std::string_view data,
+                                                        std::string& why) const {
+  auto path = outputPath(relative, why);
+  if (!path) return std::nullopt;
+  const std::string e =
+      writeFileBeneath(run_dir_, std::filesystem::path(relative).lexically_normal().string(), data);
+  if (!e.empty()) {
+    why = e;
+    return std::nullopt;
+  }
+  return path;
 }
 
 Json Graph::structure() const {

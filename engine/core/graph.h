@@ -108,8 +108,13 @@ class Graph {
   void setRunDirectory(std::filesystem::path dir) { run_dir_ = std::move(dir); }
   // `relative` inside the run directory, or nothing (and why) for an absolute path, one that
   // climbs out with "..", or when there is no run directory.
+  // The run's own files and folders (episodes.csv, checkpoints/, ...) are refused too.
   std::optional<std::filesystem::path> outputPath(const std::string& relative,
                                                   std::string& why) const;
+  // Writes a module's output file at outputPath(relative), atomically and never through a
+  // symlink. Returns the path written, or nothing (and why).
+  std::optional<std::filesystem::path> writeOutput(const std::string& relative,
+                                                   std::string_view data, std::string& why) const;
 
  private:
   const NodeRegistry& registry_;

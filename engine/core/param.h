@@ -22,7 +22,13 @@ struct ParamLimits {
   std::string unit;
   std::vector<std::string> choices;  // strings only: the allowed values
   bool required = false;             // no default: a graph file must give it
+  bool run_output = false;           // strings: a file the module writes in the run directory
 };
+
+// Why `name` cannot be a module's output file in a run directory (absolute, climbing out with
+// "..", or one of the run's own files), or nothing. Checked when the parameter is set, so a
+// graph file is refused at load, and again when the file is written.
+std::optional<std::string> runOutputProblem(const std::string& name);
 
 // What the registry, the canvas and `skygraph-run nodes` know of a parameter.
 struct ParamSpec {
@@ -84,6 +90,8 @@ class Param final : public ParamBase {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       if (auto err = checkRange(static_cast<double>(v))) return err;
     } else if constexpr (std::is_same_v<T, std::string>) {
+      if (spec_.limits.run_output && !v.empty())
+        if (auto err = runOutputProblem(v)) return err;
       if (!spec_.limits.choices.empty()) {
         bool ok = false;
         for (const auto& c : spec_.limits.choices) ok = ok || c == v;

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/file/input_file.h"
 #include "engine/run/episode_loop.h"
 
 namespace skygraph {
@@ -27,20 +28,7 @@ bool migrateGraphDocument(Json& doc, int version, std::string& why) {
 namespace fs = std::filesystem;
 
 std::string readGraphSource(const fs::path& path, const JsonLimits& limits, std::string& text) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return "cannot read the file: it does not exist";
-  if (!fs::is_regular_file(path, ec)) return "cannot read the file: it is not a regular file";
-  const auto size = fs::file_size(path, ec);
-  if (ec) return "cannot read the file: " + ec.message();
-  if (size > limits.max_bytes)
-    return "file too large (" + std::to_string(size) + " bytes; the limit is " +
-           std::to_string(limits.max_bytes) + ")";
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) return "cannot read the file";
-  text = ss.str();
-  return {};
+  return readInputFile(path, limits.max_bytes, text);
 }
 
 namespace {

@@ -40,6 +40,8 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
     if (stop_.load(std::memory_order_relaxed)) end_reason_ = "stopped";
   }
   EpisodeResult r{ep, return_, steps, actions_, time_, end_reason_};
+  // An episode cut short is no episode: no module may learn from its end, and it is run again.
+  if (end_reason_ == "stopped") return r;
   episode_end.emit(r);
   g->applyPending();
   return r;

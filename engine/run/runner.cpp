@@ -8,7 +8,8 @@
 #include <cmath>
 #include <csignal>
 #include <ctime>
-#include <fstream>
+#include <limits>
+#include <tuple>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -17,7 +18,10 @@
 #include "engine/core/graph.h"
 #include "engine/core/run_failure.h"
 #include "engine/file/graph_file.h"
+#include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
+#include "engine/run/checkpoint.h"
+#include "engine/run/run_directory.h"
 #include "engine/run/episode_loop.h"
 
 namespace skygraph {
@@ -35,6 +39,12 @@ void onSignal(int) {
   if (g_interrupts.fetch_add(1) >= 1) {
     if (EpisodeLoop* l = g_loop.load()) l->requestStop();
   }
+}
+
+// Text for the run's files. A string that is not UTF-8 (a path or argument from the command
+// line) is written with U+FFFD in its place, where nlohmann would throw and end the run.
+std::string jsonText(const Json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string number(double v) {
@@ -65,12 +75,6 @@ std::string duration(double s) {
   os << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":"
      << std::setw(2) << std::setfill('0') << t % 60;
   return os.str();
-}
-
-fs::path checkpointPath(const fs::path& dir, long episodes) {
-  std::ostringstream name;
-  name << "episode-" << std::setw(8) << std::setfill('0') << episodes << ".json";
-  return dir / "checkpoints" / name.str();
 }
 
 // Builds the graph a checkpoint recorded, structure changes made during the run included.
@@ -107,45 +111,37 @@ std::unique_ptr<Graph> graphFromStructure(const Json& s, const NodeRegistry& reg
   return g;
 }
 
-// An append-only log that counts what it wrote, so a checkpoint can record where to cut it.
-struct LogFile {
-  std::ofstream stream;
-  std::uintmax_t bytes = 0;
-
-  bool open(const fs::path& path, std::uintmax_t size) {
-    stream.open(path, std::ios::binary | std::ios::app);
-    bytes = size;
-    return static_cast<bool>(stream);
-  }
-  void write(const std::string& line) {
-    stream << line << '\n';
-    bytes += line.size() + 1;
-  }
-};
-
 class EventLog final : public GraphListener {
  public:
-  explicit EventLog(LogFile& out) : out_(out) {}
-  void onGraphEvent(const Json& event) override { out_.write(event.dump()); }
+  explicit EventLog(AppendLog& out) : out_(out) {}
+  // A failed write is kept in the log; the session stops at the end of the episode.
+  void onGraphEvent(const Json& event) override { out_.append(jsonText(event)); }
 
  private:
-  LogFile& out_;
+  AppendLog& out_;
 };
+
+std::string checkpointName(long episodes) {
+  std::ostringstream name;
+  name << "episode-" << std::setw(8) << std::setfill('0') << episodes << ".json";
+  return name.str();
+}
 
 struct Session {
   const NodeRegistry& registry;
-  fs::path dir;
+  std::unique_ptr<RunDirectory> dir;
   std::unique_ptr<Graph> graph;
   EpisodeLoop* loop = nullptr;
   std::uint64_t seed = 1;
   long target = 0;
   long done = 0;
   long checkpoint_every = 0;
+  long last_checkpoint = 0;  // the episodes_done of the newest checkpoint on disk
   int keep_checkpoints = 3;
   double wall_offset = 0;  // wall seconds of earlier sessions of this run
   bool progress = false;
-  LogFile csv;
-  LogFile events;
+  AppendLog csv;
+  AppendLog events;
   std::unique_ptr<EventLog> event_log;
 
   explicit Session(const NodeRegistry& r) : registry(r) {}
@@ -162,9 +158,10 @@ struct Session {
     graph->addListener(event_log.get());
   }
 
+  // The first write error of either log, or empty.
+  std::string logError() const { return !csv.error().empty() ? csv.error() : events.error(); }
+
   Json checkpoint(double wall) {
-    csv.stream.flush();
-    events.stream.flush();
     Json modules = Json::object();
     for (const auto& m : graph->modules()) {
       Json state = Json::object();
@@ -177,29 +174,52 @@ struct Session {
             {"episodes_done", done},
             {"seed", seed},
             {"wall_time", wall},
-            {"csv_bytes", csv.bytes},
-            {"events_bytes", events.bytes},
+            {"csv_bytes", csv.bytes()},
+            {"events_bytes", events.bytes()},
             {"structure", graph->structure()},
             {"modules", std::move(modules)}};
   }
 
-  bool writeCheckpoint(double wall, std::ostream& err) {
-    const fs::path path = checkpointPath(dir, done);
-    const std::string e = writeFileAtomically(path, checkpoint(wall).dump());
-    if (!e.empty()) {
-      err << "error: checkpoint: " << e << "\n";
+  // `ck` records byte counts of the logs; they are fsynced first so that the checkpoint never
+  // counts a byte that is not on disk.
+  bool writeCheckpoint(const Json& ck, std::ostream& err) {
+    for (AppendLog* log : {&csv, &events})
+      if (const std::string e = log->sync(); !e.empty()) {
+        err << "error: " << escapeControl(e) << "\n";
+        return false;
+      }
+    const long episodes = ck.at("episodes_done").get<long>();
+    if (const std::string e = dir->write("checkpoints/" + checkpointName(episodes), sealCheckpoint(ck));
+        !e.empty()) {
+      err << "error: checkpoint: " << escapeControl(e) << "\n";
       return false;
     }
+    last_checkpoint = episodes;
     // Keep the newest few; older ones only cost disk.
-    std::vector<fs::path> all;
-    for (const auto& entry : fs::directory_iterator(dir / "checkpoints"))
-      if (entry.path().extension() == ".json" &&
-          entry.path().filename().string().rfind("episode-", 0) == 0)
-        all.push_back(entry.path());
-    std::sort(all.begin(), all.end());
+    const std::vector<std::string> all = dir->checkpoints();
     for (size_t i = 0; i + static_cast<size_t>(keep_checkpoints) < all.size(); ++i)
-      fs::remove(all[i]);
+      dir->removeCheckpoint(all[i]);
     return true;
+  }
+
+  // A write failed: the files hold whole rows only. `at_start` (the state before the episode
+  // whose records failed, when one was kept) becomes the checkpoint, so that a resume once there
+  // is room again repeats that episode; without it, resume goes back to the last checkpoint.
+  int stopOnWriteError(const std::string& what, const Json* at_start, std::ostream& out,
+                       std::ostream& err) {
+    if (progress) out << "\n";
+    err << "error: " << escapeControl(what) << "\n  the run stopped after episode " << done
+        << " of " << target << "; every row written is intact.";
+    std::ostringstream ck_err;
+    if (at_start && writeCheckpoint(*at_start, ck_err))
+      err << " Once there is room, continue with: skygraph-run resume " << dir->path().string()
+          << "\n";
+    else
+      err << " No checkpoint was written for it"
+          << (ck_err.str().empty() ? std::string() : " (" + ck_err.str().substr(0, ck_err.str().size() - 1) + ")")
+          << "; once there is room, skygraph-run resume " << dir->path().string()
+          << " continues from the checkpoint of episode " << last_checkpoint << "\n";
+    return kExitRunFailed;
   }
 
   int execute(std::ostream& out, std::ostream& err) {
@@ -213,22 +233,43 @@ struct Session {
       ~LoopGuard() { g_loop.store(nullptr); }
     } guard;
     auto wall = [&] { return wall_offset + std::chrono::duration<double>(clock::now() - t0).count(); };
+    Json at_start;
+    bool kept = false;  // at_start holds the state before the episode in progress
+    bool cut = false;
+    double snapshot_cost = 0, last_episode = 0;
     try {
       while (done < target) {
         if (g_interrupts.load() > 0) break;
+        // What a checkpoint holds if this episode is cut short or its records cannot be written.
+        // Kept only where it costs under 5% of an episode: a second Ctrl-C can only cut an
+        // episode long enough to press it in; a short one is repeated from the last checkpoint.
+        const auto e0 = clock::now();
+        kept = done == first || last_episode >= 20 * snapshot_cost;
+        if (kept) {
+          at_start = checkpoint(wall());
+          snapshot_cost = std::chrono::duration<double>(clock::now() - e0).count();
+        }
+        const auto r0 = clock::now();
         const EpisodeResult r = loop->runEpisode(done);
-        if (r.end_reason == "stopped") break;  // cut short by a second interrupt: not recorded
+        last_episode = std::chrono::duration<double>(clock::now() - r0).count();
+        if (r.end_reason == "stopped") {  // cut short by a second interrupt: not recorded
+          cut = true;
+          break;
+        }
         if (!std::isfinite(r.total_return))
           throw RunFailure(loop->id(), "the return is " + number(r.total_return) +
                                            ": a module sent a reward that is not a finite number");
-        csv.write(std::to_string(r.episode) + ',' + number(r.total_return) + ',' +
-                  std::to_string(r.steps) + ',' + std::to_string(r.actions) + ',' +
-                  number(r.sim_time) + ',' + number(wall()));
-        csv.stream.flush();
+        if (const std::string e = logError(); !e.empty())
+          return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
+        if (const std::string e = csv.append(std::to_string(r.episode) + ',' + number(r.total_return) + ',' +
+                                              std::to_string(r.steps) + ',' + std::to_string(r.actions) + ',' +
+                                              number(r.sim_time) + ',' + number(wall()));
+            !e.empty())
+          return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
         ++done;
         last_return = r.total_return;
         if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < target)
-          if (!writeCheckpoint(wall(), err)) return kExitRunFailed;
+          if (!writeCheckpoint(checkpoint(wall()), err)) return kExitRunFailed;
         if (progress) {
           const auto now = clock::now();
           if (now - last_print > std::chrono::milliseconds(200) || done == target) {
@@ -244,29 +285,45 @@ struct Session {
       }
     } catch (const RunFailure& f) {
       if (progress) out << "\n";
-      const fs::path failed = dir / "checkpoints" / ("failed-episode-" + std::to_string(done) + ".json");
-      writeFileAtomically(failed, checkpoint(wall()).dump());
-      err << "error: episode " << done << ": module '" << f.moduleId() << "': " << f.what()
-          << "\n  the state at the failure is in " << failed.string()
-          << "; the last good checkpoint is kept for resume\n";
+      const std::string failed = "checkpoints/failed-episode-" + std::to_string(done) + ".json";
+      const std::string fe = dir->write(failed, sealCheckpoint(checkpoint(wall())));
+      err << "error: episode " << done << ": module '" << f.moduleId() << "': " << escapeControl(f.what());
+      if (fe.empty())
+        err << "\n  the state at the failure is in " << dir->label(failed)
+            << "; the last good checkpoint is kept for resume\n";
+      else
+        err << "\n  the state at the failure could not be saved (" << fe
+            << "); the last good checkpoint is kept for resume\n";
       Json ev = {{"type", "failure"}, {"module", f.moduleId()}, {"message", f.what()},
                  {"episode", done}};
-      events.write(ev.dump());
-      events.stream.flush();
+      events.append(jsonText(ev));
+      events.sync();
       return kExitRunFailed;
     }
     if (progress) out << "\n";
-    if (!writeCheckpoint(wall(), err)) return kExitRunFailed;
+    // After a cut, only the state from before the episode may be saved: the cut episode is
+    // neither learned from nor counted.
+    const Json final_state = cut ? Json() : checkpoint(wall());
+    const Json* to_save = cut ? (kept ? &at_start : nullptr) : &final_state;
+    if (const std::string e = logError(); !e.empty()) return stopOnWriteError(e, to_save, out, err);
+    if (to_save && !writeCheckpoint(*to_save, err)) return kExitRunFailed;
     const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
     if (done < target) {
-      err << "interrupted after episode " << done << " of " << target
-          << "; checkpoint written. Continue with: skygraph-run resume " << dir.string() << "\n";
+      err << "interrupted after episode " << done << " of " << target;
+      if (!cut)
+        err << "; checkpoint written.";
+      else if (to_save)
+        err << " (the episode in progress was cut short and will run again); checkpoint written.";
+      else
+        err << " (the episode in progress was cut short); resume continues from the checkpoint of "
+               "episode " << last_checkpoint << ".";
+      err << " Continue with: skygraph-run resume " << dir->path().string() << "\n";
       return kExitInterrupted;
     }
     out << "done: " << done - first << " episodes in " << std::setprecision(3) << elapsed << " s ("
         << std::fixed << std::setprecision(0) << (done - first) / std::max(elapsed, 1e-9)
         << std::defaultfloat << " episodes/s), last return " << std::setprecision(4) << last_return << ", run directory "
-        << dir.string() << "\n";
+        << dir->path().string() << "\n";
     return kExitOk;
   }
 };
@@ -291,6 +348,9 @@ void installInterruptHandlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // Past `ulimit -f` a write then fails with EFBIG, which the run reports, instead of the
+  // process dying with rows half written.
+  signal(SIGXFSZ, SIG_IGN);
 }
 
 void requestInterrupt() { onSignal(SIGINT); }
@@ -313,21 +373,18 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
   s.graph->reseed(s.seed);
   s.target = o.episodes.value_or(loaded.default_episodes);
   s.checkpoint_every = o.checkpoint_every;
-  s.keep_checkpoints = std::max(1, o.keep_checkpoints);
-  s.progress = o.progress;
-  s.dir = o.out_dir.empty() ? defaultRunDir(o.graph_file) : o.out_dir;
-  if (!s.findLoop(err)) return kExitBadInput;
-
-  std::error_code ec;
-  if (fs::exists(s.dir / "episodes.csv", ec)) {
-    err << "error: " << s.dir.string()
-        << " already holds a run; continue it with `skygraph-run resume " << s.dir.string()
-        << "` or choose another --out\n";
+  if (o.keep_checkpoints < 1) {
+    err << "error: keep_checkpoints must be at least 1 (0 would delete every checkpoint)\n";
     return kExitBadInput;
   }
-  fs::create_directories(s.dir / "checkpoints", ec);
-  if (ec) {
-    err << "error: cannot create the run directory " << s.dir.string() << ": " << ec.message() << "\n";
+  s.keep_checkpoints = o.keep_checkpoints;
+  s.progress = o.progress;
+  if (!s.findLoop(err)) return kExitBadInput;
+
+  std::string error;
+  s.dir = RunDirectory::forNewRun(o.out_dir.empty() ? defaultRunDir(o.graph_file) : o.out_dir, error);
+  if (!s.dir) {
+    err << "error: " << escapeControl(error) << "\n";
     return kExitBadInput;
   }
   Json sets = Json::object();
@@ -343,96 +400,172 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
                     {"arguments", o.arguments},
                     {"host", hostName()},
                     {"started", isoTime()}};
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"graph.json", loaded.frozen.dump(2)},
-                                   {"run.json", run.dump(2)}}) {
-    const std::string e = writeFileAtomically(s.dir / name, text + "\n");
-    if (!e.empty()) {
-      err << "error: " << e << "\n";
-      return kExitBadInput;
+  for (const auto& [name, text] : {std::pair<const char*, std::string>{"graph.json", jsonText(loaded.frozen, 2)},
+                                   {"run.json", jsonText(run, 2)}}) {
+    if (const std::string e = s.dir->write(name, text + "\n"); !e.empty()) {
+      err << "error: " << escapeControl(e) << "\n";
+      return kExitRunFailed;
     }
   }
-  if (!s.csv.open(s.dir / "episodes.csv", 0) || !s.events.open(s.dir / "events.jsonl", 0)) {
-    err << "error: cannot write in the run directory " << s.dir.string() << "\n";
-    return kExitBadInput;
-  }
-  s.csv.write("episode,return,steps,actions,sim_time,wall_time");
+  for (auto [name, log] : {std::pair<const char*, AppendLog*>{"episodes.csv", &s.csv},
+                           {"events.jsonl", &s.events}})
+    if (const std::string e = s.dir->openLog(name, std::nullopt, *log); !e.empty()) {
+      err << "error: " << escapeControl(e) << "\n";
+      return kExitRunFailed;
+    }
+  s.csv.append("episode,return,steps,actions,sim_time,wall_time");
   s.attachEventLog();
-  s.graph->setRunDirectory(s.dir);
+  s.graph->setRunDirectory(s.dir->path());
   try {
     s.graph->resetAll();
   } catch (const RunFailure& f) {
     // A module that refuses its inputs (a BF file of another dimension, say) stops the run
     // before the first episode, as a bad input.
-    err << "error: module '" << f.moduleId() << "': " << f.what() << "\n";
+    err << "error: module '" << f.moduleId() << "': " << escapeControl(f.what()) << "\n";
     return kExitBadInput;
   }
-  s.events.write(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}}).dump());
+  s.events.append(jsonText(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}})));
+  if (const std::string e = s.logError(); !e.empty()) {
+    err << "error: " << escapeControl(e) << "\n";
+    return kExitRunFailed;
+  }
+  // From the first checkpoint on, whatever stops the run, resume can continue it.
+  if (!s.writeCheckpoint(s.checkpoint(0), err)) return kExitRunFailed;
   return s.execute(out, err);
 }
 
-int resumeRun(const fs::path& dir, std::optional<long> episodes, bool progress,
+namespace {
+
+std::string joinArguments(const Json& run) {
+  std::string line = "skygraph-run";
+  if (!run.contains("arguments") || !run.at("arguments").is_array()) return line + " run GRAPH --out DIR";
+  for (const Json& a : run.at("arguments")) {
+    if (!a.is_string()) return "skygraph-run run GRAPH --out DIR";
+    const std::string s = a.get<std::string>();
+    const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:+@") == std::string::npos;
+    std::string q;
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += " " + (plain ? s : "'" + q + "'");
+  }
+  return escapeControl(line);
+}
+
+}  // namespace
+
+int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
               const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
+  Session s(registry);
+  std::string error;
+  s.dir = RunDirectory::forResume(path, error);
+  if (!s.dir) {
+    err << "error: " << escapeControl(error) << "\n";
+    return kExitBadInput;
+  }
+  const std::string run_label = s.dir->label("run.json");
   std::string text;
-  if (!readWholeFile(dir / "run.json", text)) {
-    err << "error: " << dir.string() << " is not a run directory (no run.json)\n";
+  if (const std::string e = s.dir->read("run.json", kMaxInputFileBytes, text); !e.empty()) {
+    err << "error: " << run_label << ": " << e << "\n";
     return kExitBadInput;
   }
   const Json run = Json::parse(text, nullptr, false);
   if (run.is_discarded() || !run.is_object()) {
-    err << "error: " << (dir / "run.json").string() << " is not valid JSON\n";
+    err << "error: " << run_label << " is not valid JSON\n";
     return kExitBadInput;
   }
-  // The newest checkpoint that reads back whole; a torn one cannot exist, a hand-edited one can.
-  std::vector<fs::path> all;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir / "checkpoints", ec))
-    if (entry.path().filename().string().rfind("episode-", 0) == 0 &&
-        entry.path().extension() == ".json")
-      all.push_back(entry.path());
-  std::sort(all.rbegin(), all.rend());
+  // run.json is a file a user may edit: each field is checked, never trusted.
+  constexpr auto kMaxLong = static_cast<std::uint64_t>(std::numeric_limits<long>::max());
+  auto count = [&](const char* name, std::uint64_t min, std::uint64_t fallback, bool required,
+                   std::uint64_t& v) {
+    if (!run.contains(name)) {
+      if (required) err << "error: " << run_label << ": \"" << name << "\" is missing\n";
+      v = fallback;
+      return !required;
+    }
+    const Json& j = run.at(name);
+    if (!j.is_number_unsigned() || j.get<std::uint64_t>() < min || j.get<std::uint64_t>() > kMaxLong) {
+      err << "error: " << run_label << ": \"" << name << "\" must be a whole number >= " << min
+          << (std::string(name) == "keep_checkpoints" ? " (0 would delete every checkpoint)" : "")
+          << ", not " << escapeControl(jsonText(j)) << "\n";
+      return false;
+    }
+    v = j.get<std::uint64_t>();
+    return true;
+  };
+  std::uint64_t run_episodes = 0, every = 0, keep = 3;
+  if (!count("episodes", 1, 0, true, run_episodes) || !count("checkpoint_every", 0, 0, false, every) ||
+      !count("keep_checkpoints", 1, 3, false, keep) || keep > 1000000)
+    return kExitBadInput;
+
+  // The newest checkpoint that reads back whole, with the right checksum and counts of bytes
+  // that are on disk; the ones skipped are reported, on the terminal and in events.jsonl.
+  const auto csv_size = s.dir->fileSize("episodes.csv");
+  const auto events_size = s.dir->fileSize("events.jsonl");
+  for (const auto& [name, size] : {std::pair{"episodes.csv", csv_size}, {"events.jsonl", events_size}})
+    if (!size) {
+      err << "error: " << s.dir->label(name)
+          << " is missing, or is a symbolic link or not a regular file; resume writes nothing "
+             "through it\n";
+      return kExitBadInput;
+    }
+  const std::vector<std::string> all = s.dir->checkpoints();
+  std::vector<std::string> skipped;
   Json ck;
-  fs::path ck_path;
-  for (const auto& p : all) {
-    std::string t;
-    if (!readWholeFile(p, t)) continue;
-    ck = Json::parse(t, nullptr, false);
-    if (!ck.is_discarded() && ck.is_object() && ck.contains("structure")) {
-      ck_path = p;
+  std::string ck_path;
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    const std::string label = s.dir->label("checkpoints/" + *it);
+    std::string t, why;
+    if (std::string e = s.dir->read("checkpoints/" + *it, std::uintmax_t{1} << 30, t); !e.empty())
+      why = e;
+    else
+      why = openCheckpoint(t, ck);
+    if (why.empty()) {
+      const auto csv_bytes = ck.at("csv_bytes").get<std::uintmax_t>();
+      const auto events_bytes = ck.at("events_bytes").get<std::uintmax_t>();
+      if (csv_bytes > *csv_size)
+        why = "it counts " + std::to_string(csv_bytes) + " bytes of episodes.csv, which has " +
+              std::to_string(*csv_size);
+      else if (events_bytes > *events_size)
+        why = "it counts " + std::to_string(events_bytes) + " bytes of events.jsonl, which has " +
+              std::to_string(*events_size);
+    }
+    if (why.empty()) {
+      ck_path = label;
       break;
     }
-    err << "warning: skipping unreadable checkpoint " << p.string() << "\n";
+    err << "warning: skipping unreadable checkpoint " << label << ": " << why << "\n";
+    skipped.push_back(label + ": " + why);
   }
   if (ck_path.empty()) {
-    err << "error: " << dir.string() << " has no checkpoint to resume from\n";
+    if (all.empty())
+      err << "error: " << path.string()
+          << " has no checkpoint to resume from: the run stopped before its first episode. "
+             "Start it again (the same --out is taken) with:\n  "
+          << joinArguments(run) << "\n";
+    else
+      err << "error: " << path.string() << " has no good checkpoint to resume from (" << all.size()
+          << (all.size() == 1 ? " checkpoint, damaged" : " checkpoints, all damaged") << ")\n";
     return kExitBadInput;
   }
 
-  Session s(registry);
-  s.dir = dir;
-  try {
-    s.seed = ck.at("seed").get<std::uint64_t>();
-    s.done = ck.at("episodes_done").get<long>();
-    s.wall_offset = ck.at("wall_time").get<double>();
-    s.target = episodes.value_or(run.at("episodes").get<long>());
-    s.checkpoint_every = run.value("checkpoint_every", 0L);
-    s.keep_checkpoints = run.value("keep_checkpoints", 3);
-  } catch (const Json::exception& e) {
-    err << "error: " << ck_path.string() << ": " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  s.seed = ck.at("seed").get<std::uint64_t>();
+  s.done = ck.at("episodes_done").get<long>();
+  s.last_checkpoint = s.done;
+  s.wall_offset = ck.at("wall_time").get<double>();
+  s.target = episodes.value_or(static_cast<long>(run_episodes));
+  s.checkpoint_every = static_cast<long>(every);
+  s.keep_checkpoints = static_cast<int>(keep);
   s.progress = progress;
-  std::string error;
   try {
     s.graph = graphFromStructure(ck.at("structure"), registry, s.seed, error);
   } catch (const Json::exception& e) {
     error = e.what();
   }
   if (!s.graph) {
-    err << "error: " << ck_path.string() << ": " << error << "\n";
+    err << "error: " << ck_path << ": " << escapeControl(error) << "\n";
     return kExitBadInput;
   }
   if (!s.findLoop(err)) return kExitBadInput;
-  s.graph->setRunDirectory(dir);
+  s.graph->setRunDirectory(path);
   try {
     s.graph->resetAll();
     for (const auto& m : s.graph->modules()) {
@@ -443,22 +576,25 @@ int resumeRun(const fs::path& dir, std::optional<long> episodes, bool progress,
       m->loadState(saved.at("state"));
     }
   } catch (const std::exception& e) {
-    err << "error: " << ck_path.string() << ": module state does not load: " << e.what() << "\n";
+    err << "error: " << ck_path << ": module state does not load: " << escapeControl(e.what()) << "\n";
     return kExitBadInput;
   }
   // Drop what was written after the checkpoint: those episodes run again.
-  const auto csv_bytes = ck.at("csv_bytes").get<std::uintmax_t>();
-  const auto events_bytes = ck.at("events_bytes").get<std::uintmax_t>();
-  fs::resize_file(dir / "episodes.csv", csv_bytes, ec);
-  if (!ec) fs::resize_file(dir / "events.jsonl", events_bytes, ec);
-  if (ec || !s.csv.open(dir / "episodes.csv", csv_bytes) ||
-      !s.events.open(dir / "events.jsonl", events_bytes)) {
-    err << "error: cannot rewrite the logs of " << dir.string() << ": " << ec.message() << "\n";
-    return kExitBadInput;
-  }
+  for (auto [name, log, key] : {std::tuple<const char*, AppendLog*, const char*>{"episodes.csv", &s.csv, "csv_bytes"},
+                                {"events.jsonl", &s.events, "events_bytes"}})
+    if (const std::string e = s.dir->openLog(name, ck.at(key).get<std::uintmax_t>(), *log); !e.empty()) {
+      err << "error: " << escapeControl(e) << "\n";
+      return kExitBadInput;
+    }
   s.attachEventLog();
-  s.events.write(
-      Json({{"type", "resume"}, {"from_episode", s.done}, {"episodes", s.target}}).dump());
+  for (const auto& w : skipped)
+    s.events.append(jsonText(Json({{"type", "warning"}, {"message", "skipped checkpoint " + w}})));
+  s.events.append(
+      jsonText(Json({{"type", "resume"}, {"from_episode", s.done}, {"episodes", s.target}})));
+  if (const std::string e = s.logError(); !e.empty()) {
+    err << "error: " << escapeControl(e) << "\n";
+    return kExitRunFailed;
+  }
   if (s.done >= s.target) {
     out << "nothing to do: the run has " << s.done << " of " << s.target << " episodes\n";
     return kExitOk;

@@ -1,6 +1,7 @@
 #include "nodes/bf/bf_file.h"
 
 #include "engine/core/json_value.h"
+#include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
 
 namespace skygraph::bf {
@@ -8,8 +9,9 @@ namespace skygraph::bf {
 bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, std::string& error) {
   const std::string name = "BF file '" + path.string() + "'";
   std::string text;
-  if (!readWholeFile(path, text)) {
-    error = name + " cannot be read (missing, or not a file)";
+  // The limit of graph files: a BF file is an input of the graph like a library.
+  if (const std::string e = readInputFile(path, kMaxInputFileBytes, text); !e.empty()) {
+    error = name + ": " + e;
     return false;
   }
   Json j = Json::parse(text, nullptr, false);
@@ -64,15 +66,19 @@ bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, s
   return true;
 }
 
-std::string writeBfFile(const std::filesystem::path& path, const std::vector<Gaussian>& bfs,
-                        const std::string& allocation) {
+std::string bfFileText(const std::vector<Gaussian>& bfs, const std::string& allocation) {
   Json list = Json::array();
   for (const Gaussian& g : bfs) list.push_back({{"mu", toJson(g.mu)}, {"sigma", toJson(g.sigma)}});
   const Json j = {{"skygraph_bfs", 1},
                   {"dimension", bfs.empty() ? 0 : bfs.front().mu.size()},
                   {"allocation", allocation},
                   {"bfs", std::move(list)}};
-  return writeFileAtomically(path, j.dump(1) + "\n");
+  return j.dump(1) + "\n";
+}
+
+std::string writeBfFile(const std::filesystem::path& path, const std::vector<Gaussian>& bfs,
+                        const std::string& allocation) {
+  return writeFileAtomically(path, bfFileText(bfs, allocation));
 }
 
 }  // namespace skygraph::bf

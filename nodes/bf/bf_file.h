@@ -17,6 +17,9 @@ namespace skygraph::bf {
 // is wrong in it (and which BF).
 bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, std::string& error);
 
+// The text of a BF file.
+std::string bfFileText(const std::vector<Gaussian>& bfs, const std::string& allocation);
+
 // Writes atomically (a reader never sees half a file); returns an error text, or empty.
 std::string writeBfFile(const std::filesystem::path& path, const std::vector<Gaussian>& bfs,
                         const std::string& allocation);

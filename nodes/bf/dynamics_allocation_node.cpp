@@ -66,11 +66,11 @@ void DynamicsAllocationNode::fit() {
   } catch (const std::invalid_argument& e) {
     fail(std::string("EM: ") + e.what());
   }
-  std::string why;
-  const auto path = graph() ? graph()->outputPath(save_bfs(), why) : std::nullopt;
-  if (!path) fail("parameter 'save_bfs': " + (graph() ? why : std::string("no run directory")));
-  if (const std::string e = bf::writeBfFile(*path, model.bfs, "dynamics"); !e.empty())
-    fail("parameter 'save_bfs': " + e);
+  std::string why = "no run directory";
+  const auto path =
+      graph() ? graph()->writeOutput(save_bfs(), bf::bfFileText(model.bfs, "dynamics"), why)
+              : std::nullopt;
+  if (!path) fail("parameter 'save_bfs': " + why);
   const double ll = model.log_likelihood.empty() ? 0.0 : model.log_likelihood.back();
   note("fitted " + std::to_string(model.bfs.size()) + " BFs to " + std::to_string(n) +
        " samples (" + std::to_string(model.iterations) + " EM iterations, " +

@@ -109,13 +109,9 @@ void NGnetNode::reset() {
          std::to_string(state.get().size()) + " values");
   }
   if (!save_bfs().empty()) {
-    std::string why;
-    const auto path = graph() ? graph()->outputPath(save_bfs(), why) : std::nullopt;
-    if (!path) {
-      warn("parameter 'save_bfs': the BFs are not saved: " + (graph() ? why : "no run directory"));
-    } else if (const std::string e = bf::writeBfFile(*path, net_->bfs(), allocation()); !e.empty()) {
-      warn("parameter 'save_bfs': " + e);
-    }
+    std::string why = "no run directory";
+    if (!graph() || !graph()->writeOutput(save_bfs(), bf::bfFileText(net_->bfs(), allocation()), why))
+      warn("parameter 'save_bfs': the BFs are not saved: " + why);
   }
 }
 

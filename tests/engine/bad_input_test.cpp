@@ -1,5 +1,6 @@
 // Bad input: every graph file in tests/engine/bad_graphs/ must be refused with the exact problem
 // (file:line:column: message) listed here, and the command line must refuse bad arguments.
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -165,8 +166,8 @@ const BadCase kCases[] = {
      "node 'n' (HumanoidDoF): parameter 'dof': no DoF configuration 8 (the thesis defines 3, 4, "
      "5, 6, 7 and 16)"},
     {"ngnet_bf_file_missing.json", 6, 78,
-     "node 'n' (NGnet): parameter 'bf_file': BF file '{dir}/no_such_bfs.json' cannot be read "
-     "(missing, or not a file)"},
+     "node 'n' (NGnet): parameter 'bf_file': BF file '{dir}/no_such_bfs.json': cannot read the "
+     "file: it does not exist"},
     {"qlambda_unknown_trace.json", 9, 161,
      "node 'learner' (QLambda): parameter 'trace': \"dutch\" is not one of \"replacing\", "
      "\"replacing_max\", \"accumulating\""},
@@ -440,7 +441,38 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(param_info.param.name);
     });
 
-// Strings, numbers and sizes that a hostile file can choose.
+// Files a node reads, strings, numbers and sizes that a hostile file can choose.
+
+// The tutorial maze graph with its NGnet reading the BFs from `bf_file`.
+std::string mazeReadingBfFile(const std::string& bf_file) {
+  Json g = Json::parse(test::readText(test::sourceDir() / "graphs/tutorial/maze2d_radial.json"));
+  for (Json& n : g["nodes"])
+    if (n["id"] == "bf") n["params"] = {{"allocation", "file"}, {"bf_file", bf_file}};
+  return g.dump(1);
+}
+
+TEST(BadGraphFile, NodeInputFilesMustBeRegularFilesWithinTheLimit) {
+  const fs::path dir = test::freshDir("bad-graph-bf-special");
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const fs::path huge = dir / "huge.json";
+  { std::ofstream(huge) << "{}"; }
+  fs::resize_file(huge, JsonLimits{}.max_bytes + 1);  // sparse: costs no disk
+  for (const auto& [file, message] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "cannot read the file: it is not a regular file"},
+           {fifo.string(), "cannot read the file: it is not a regular file"},
+           {dir.string(), "cannot read the file: it is not a regular file"},
+           {huge.string(), "file too large (" + std::to_string(JsonLimits{}.max_bytes + 1) +
+                               " bytes; the limit is " + std::to_string(JsonLimits{}.max_bytes) + ")"}}) {
+    const LoadResult r = loadGraphText(mazeReadingBfFile(file), "maze.json", dir, test::registry());
+    ASSERT_FALSE(r.ok()) << file;
+    ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+    EXPECT_NE(r.problems[0].message.find("parameter 'bf_file': BF file '" + file + "': " + message),
+              std::string::npos)
+        << r.problems[0].format();
+  }
+}
 
 TEST(BadGraphFile, InvalidUtf8IsRefusedWithItsPlace) {
   for (const char* bytes : {"\xff", "\xc0\xaf", "\xed\xa0\x80", "\xe2\x82", "\xf4\x90\x80\x80"}) {

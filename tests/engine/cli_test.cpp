@@ -102,6 +102,41 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
   EXPECT_EQ(static_cast<long>(test::returns(run).size()), rows + 10);
 }
 
+TEST(Cli, TwoRunsStartedAtOnceOnTheSameOutOneIsRefused) {
+  const fs::path dir = test::freshDir("cli-two-runs");
+  const fs::path run = dir / "run";
+  auto start = [&](const char* err_name) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      const int err = ::open((dir / err_name).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(devnull, 1);
+      dup2(err, 2);
+      execl(SKYGRAPH_RUN_BINARY, "skygraph-run", "run", kChain.c_str(), "--episodes", "3000",
+            "--out", run.c_str(), static_cast<char*>(nullptr));
+      _exit(99);
+    }
+    return pid;
+  };
+  const pid_t a = start("err-a"), b = start("err-b");
+  ASSERT_GT(a, 0);
+  ASSERT_GT(b, 0);
+  int sa = 0, sb = 0;
+  waitpid(a, &sa, 0);
+  waitpid(b, &sb, 0);
+  ASSERT_TRUE(WIFEXITED(sa) && WIFEXITED(sb));
+  const int ca = WEXITSTATUS(sa), cb = WEXITSTATUS(sb);
+  // One ran to the end; the other was refused, whichever came second.
+  EXPECT_EQ(std::min(ca, cb), 0);
+  EXPECT_EQ(std::max(ca, cb), 2);
+  const std::string refused = test::readText(dir / (ca == 2 ? "err-a" : "err-b"));
+  EXPECT_TRUE(refused.find("another skygraph-run is using") != std::string::npos ||
+              refused.find("already holds a run") != std::string::npos)
+      << refused;
+  // Its rows are those of one run alone.
+  EXPECT_EQ(test::returns(run).size(), 3000u);
+}
+
 TEST(Cli, HelpAndVersion) {
   auto h = runCli({"--help"});
   EXPECT_EQ(h.code, 0);

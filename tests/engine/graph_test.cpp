@@ -64,6 +64,20 @@ TEST(Graph, OutputPathStaysInsideTheRunDirectory) {
   EXPECT_FALSE(g.outputPath("", why));
 }
 
+TEST(Graph, OutputPathNeverTakesTheRunsOwnFiles) {
+  Graph g(test::registry(), 1);
+  g.setRunDirectory("/runs/r1");
+  std::string why;
+  for (const char* name : {"episodes.csv", "graph.json", "run.json", "events.jsonl", "run.lock",
+                           "checkpoints", "checkpoints/episode-00000003.json", "run.json.tmp",
+                           "x/../events.jsonl", ".", "sub/.."}) {
+    EXPECT_FALSE(g.outputPath(name, why)) << name;
+    EXPECT_NE(why.find("is a file or folder of the run itself"), std::string::npos) << why;
+  }
+  EXPECT_TRUE(g.outputPath("episodes.csv.bak", why));
+  EXPECT_TRUE(g.outputPath("sub/episodes.csv", why));
+}
+
 TEST(Graph, NodeIdsAreCheckedCharacters) {
   EXPECT_TRUE(isValidNodeId("learner"));
   EXPECT_TRUE(isValidNodeId("agent/q_1-b"));

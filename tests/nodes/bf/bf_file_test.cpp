@@ -43,7 +43,7 @@ TEST(BfFile, BadFilesAreRefusedWithWhatAndWhere) {
   std::vector<bf::Gaussian> bfs;
   std::string e;
   EXPECT_FALSE(bf::readBfFile(dir / "none.json", bfs, e));
-  EXPECT_NE(e.find("none.json' cannot be read"), std::string::npos) << e;
+  EXPECT_NE(e.find("none.json': cannot read the file: it does not exist"), std::string::npos) << e;
   writeText(dir / "text.json", "not json");
   EXPECT_FALSE(bf::readBfFile(dir / "text.json", bfs, e));
   EXPECT_NE(e.find("is not a JSON object"), std::string::npos) << e;
@@ -104,7 +104,7 @@ TEST(BfFile, MissingBfFileIsALoadError) {
   const std::string text = formatProblems(lr.problems);
   EXPECT_NE(text.find("node 'bf' (NGnet): parameter 'bf_file': BF file '"), std::string::npos)
       << text;
-  EXPECT_NE(text.find("no_such_bfs.json' cannot be read"), std::string::npos) << text;
+  EXPECT_NE(text.find("no_such_bfs.json': cannot read the file: it does not exist"), std::string::npos) << text;
 }
 
 }  // namespace
