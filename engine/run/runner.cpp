@@ -474,16 +474,17 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
   }
   // run.json is a file a user may edit: each field is checked, never trusted.
   constexpr auto kMaxLong = static_cast<std::uint64_t>(std::numeric_limits<long>::max());
-  auto count = [&](const char* name, std::uint64_t min, std::uint64_t fallback, bool required,
-                   std::uint64_t& v) {
+  auto count = [&](const char* name, std::uint64_t min, std::uint64_t max, std::uint64_t fallback,
+                   bool required, std::uint64_t& v) {
     if (!run.contains(name)) {
       if (required) err << "error: " << run_label << ": \"" << name << "\" is missing\n";
       v = fallback;
       return !required;
     }
     const Json& j = run.at(name);
-    if (!j.is_number_unsigned() || j.get<std::uint64_t>() < min || j.get<std::uint64_t>() > kMaxLong) {
+    if (!j.is_number_unsigned() || j.get<std::uint64_t>() < min || j.get<std::uint64_t>() > max) {
       err << "error: " << run_label << ": \"" << name << "\" must be a whole number >= " << min
+          << (max < kMaxLong ? " and <= " + std::to_string(max) : std::string())
           << (std::string(name) == "keep_checkpoints" ? " (0 would delete every checkpoint)" : "")
           << ", not " << escapeControl(jsonText(j)) << "\n";
       return false;
@@ -492,8 +493,9 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
     return true;
   };
   std::uint64_t run_episodes = 0, every = 0, keep = 3;
-  if (!count("episodes", 1, 0, true, run_episodes) || !count("checkpoint_every", 0, 0, false, every) ||
-      !count("keep_checkpoints", 1, 3, false, keep) || keep > 1000000)
+  if (!count("episodes", 1, kMaxLong, 0, true, run_episodes) ||
+      !count("checkpoint_every", 0, kMaxLong, 0, false, every) ||
+      !count("keep_checkpoints", 1, 1000000, 3, false, keep))
     return kExitBadInput;
 
   // The newest checkpoint that reads back whole, with the right checksum and counts of bytes

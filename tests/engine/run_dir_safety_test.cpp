@@ -215,7 +215,7 @@ TEST(RunDirSafety, KeepCheckpointsZeroInRunJsonIsRefused) {
   RunOptions o = chainRun(dir, 20);
   o.checkpoint_every = 5;
   ASSERT_EQ(test::runGraph(o).code, kExitOk);
-  for (const Json& bad : {Json(0), Json(-1), Json("3"), Json(2.5)}) {
+  for (const Json& bad : {Json(0), Json(-1), Json("3"), Json(2.5), Json(4294967296)}) {
     Json meta = Json::parse(test::readText(dir / "run.json"));
     meta["keep_checkpoints"] = bad;
     writeText(dir / "run.json", meta.dump());
