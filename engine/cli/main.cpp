@@ -2,12 +2,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
-#include <limits>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,7 +66,8 @@ bool parseCount(const std::string& s, std::uint64_t max, std::uint64_t& out) {
 
 bool parseLong(const std::string& s, long min, long max, long& out) {
   std::uint64_t v = 0;
-  if (!parseCount(s, static_cast<std::uint64_t>(max), v) || static_cast<long>(v) < min) return false;
+  if (!parseCount(s, static_cast<std::uint64_t>(max), v) || static_cast<long>(v) < min)
+    return false;
   out = static_cast<long>(v);
   return true;
 }
@@ -123,11 +124,13 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
     }
     long n = 0;
     if (name == "--episodes") {
-      if (!parseLong(value, 1, n)) return "--episodes needs a whole number >= 1, not '" + escapeControl(value) + "'";
+      if (!parseLong(value, 1, n))
+        return "--episodes needs a whole number >= 1, not '" + escapeControl(value) + "'";
       r.episodes = n;
     } else if (name == "--seed") {
       std::uint64_t seed = 0;
-      if (!parseSeed(value, seed)) return "--seed needs a whole number >= 0, not '" + escapeControl(value) + "'";
+      if (!parseSeed(value, seed))
+        return "--seed needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.seed = seed;
     } else if (name == "--out") {
       if (value.empty()) return "--out needs a directory";
@@ -156,7 +159,8 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       std::string item;
       while (std::getline(list, item, ',')) {
         if (!parseLong(item, 0, n))
-          return "--draw needs episode numbers >= 0 separated by commas, not '" + escapeControl(value) + "'";
+          return "--draw needs episode numbers >= 0 separated by commas, not '" +
+                 escapeControl(value) + "'";
         r.draw.push_back(n);
       }
       if (r.draw.empty()) return "--draw needs at least one episode number";
@@ -171,7 +175,8 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       r.frames = value;
     } else if (name == "--set") {
       const auto eq = value.find('=');
-      if (eq == std::string::npos || eq == 0) return "--set needs NAME=VALUE, not '" + escapeControl(value) + "'";
+      if (eq == std::string::npos || eq == 0)
+        return "--set needs NAME=VALUE, not '" + escapeControl(value) + "'";
       r.sets.emplace_back(value.substr(0, eq), value.substr(eq + 1));
     }
   }
@@ -225,8 +230,9 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (cmd == "run") {
-    if (auto e = parseArgs(rest, {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
-                                  "--keep-checkpoints", "--max-modules"},
+    if (auto e = parseArgs(rest,
+                           {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
+                            "--keep-checkpoints", "--max-modules"},
                            args);
         !e.empty())
       return usage(e);

@@ -267,7 +267,8 @@ std::optional<std::string> runOutputProblem(const std::string& name) {
     if (part == "..") return "'" + name + "' leaves the run directory";
   if (normal.empty() || *normal.begin() == "." || normal.filename().empty() ||
       isRunDirectoryName(normal.begin()->string()))
-    return "'" + name + "' is a file or folder of the run itself (graph.json, run.json, "
+    return "'" + name +
+           "' is a file or folder of the run itself (graph.json, run.json, "
            "episodes.csv, events.jsonl, checkpoints/, run.lock); choose another name";
   return std::nullopt;
 }

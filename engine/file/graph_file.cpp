@@ -171,8 +171,9 @@ class Loader {
     }
     std::string why;
     // Compared as the 64-bit number it is: narrowed to int first, -4294967295 would read as 1.
-    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() >= 1u && v.get<std::uint64_t>() <= 1000u
-                                             : v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= 1000;
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<std::uint64_t>() >= 1u && v.get<std::uint64_t>() <= 1000u
+                          : v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= 1000;
     if (!fits) {
       problemAt(f, "/skygraph", "unknown format version " + v.dump() +
                                     " (this build reads versions 1 to " +
@@ -422,9 +423,10 @@ class Loader {
     if (too_many_) return;
     if (++instantiated_ > options_.max_modules) {
       too_many_ = true;
-      problemAt(f, p, "the graph has more than " + std::to_string(options_.max_modules) +
-                          " modules once its composites are expanded (the limit; raise it with "
-                          "--max-modules)");
+      problemAt(f, p,
+                "the graph has more than " + std::to_string(options_.max_modules) +
+                    " modules once its composites are expanded (the limit; raise it with "
+                    "--max-modules)");
       return;
     }
     if (!node.is_object()) {

@@ -12,7 +12,8 @@ std::string escapeControl(std::string_view text) {
       out += "\\x";
       out += kHex[c >> 4];
       out += kHex[c & 15];
-    } else if (c == 0xc2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+    } else if (c == 0xc2 && i + 1 < text.size() &&
+               static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
                static_cast<unsigned char>(text[i + 1]) <= 0x9f) {
       const auto d = static_cast<unsigned char>(text[++i]);
       out += "\\u00";

@@ -19,7 +19,9 @@ std::mutex g_faults_mutex;
 WriteFaults g_faults;
 std::atomic<bool> g_faults_on{false};
 
-std::string errnoText(int e) { return std::strerror(e); }
+std::string errnoText(int e) {
+  return std::strerror(e);
+}
 
 struct Fd {
   int fd = -1;
@@ -180,7 +182,8 @@ int openFolderBeneath(int root_fd, const std::filesystem::path& relative, bool c
     ::close(fd);
     if (next < 0) {
       error = e == ELOOP || e == ENOTDIR
-                  ? "'" + done.string() + "' is a symbolic link or not a folder; nothing is written through it"
+                  ? "'" + done.string() +
+                        "' is a symbolic link or not a folder; nothing is written through it"
                   : "cannot open the folder '" + done.string() + "': " + errnoText(e);
       return -1;
     }

@@ -94,8 +94,8 @@ std::string openCheckpoint(const std::string& text, Json& checkpoint) {
   };
   for (const auto& f : fields)
     if (!f.ok)
-      return std::string("\"") + f.name + "\" " + (ck.contains(f.name) ? "is not " : "is missing; it must be ") +
-             f.want;
+      return std::string("\"") + f.name + "\" " +
+             (ck.contains(f.name) ? "is not " : "is missing; it must be ") + f.want;
   checkpoint = std::move(ck);
   return {};
 }

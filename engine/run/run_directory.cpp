@@ -19,10 +19,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::array<std::string_view, 6> kRunNames = {"graph.json",   "run.json",    "episodes.csv",
-                                                       "events.jsonl", "checkpoints", "run.lock"};
+constexpr std::array<std::string_view, 6> kRunNames = {
+    "graph.json", "run.json", "episodes.csv", "events.jsonl", "checkpoints", "run.lock"};
 
-std::string errnoText() { return std::strerror(errno); }
+std::string errnoText() {
+  return std::strerror(errno);
+}
 
 // The entries of the open folder `fd` but "." and "..".
 bool listFolder(int fd, std::vector<std::string>& names) {
@@ -88,7 +90,8 @@ std::string RunDirectory::openCheckpoints(bool create) {
   if (checkpoints_fd_ < 0) {
     if (!create && errno == ENOENT) return {};
     return errno == ELOOP || errno == ENOTDIR
-               ? label("checkpoints") + " is a symbolic link or not a folder; a run writes nothing through it"
+               ? label("checkpoints") +
+                     " is a symbolic link or not a folder; a run writes nothing through it"
                : "cannot open " + label("checkpoints") + ": " + errnoText();
   }
   return {};
@@ -213,8 +216,8 @@ std::string RunDirectory::openLog(const std::string& name, std::optional<std::ui
     // A planted symlink or an old file is removed, never opened; the new file is ours alone.
     if (::unlinkat(fd_, name.c_str(), 0) != 0 && errno != ENOENT)
       return "cannot replace " + label(name) + ": " + errnoText();
-    fd = ::openat(fd_, name.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-                  0644);
+    fd = ::openat(fd_, name.c_str(),
+                  O_WRONLY | O_APPEND | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd < 0) return "cannot create " + label(name) + ": " + errnoText();
   } else {
     fd = ::openat(fd_, name.c_str(), O_WRONLY | O_APPEND | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <csignal>
 #include <ctime>
-#include <limits>
-#include <tuple>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include "engine/core/graph.h"
 #include "engine/core/run_failure.h"
@@ -21,8 +21,8 @@
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
 #include "engine/run/checkpoint.h"
-#include "engine/run/run_directory.h"
 #include "engine/run/episode_loop.h"
+#include "engine/run/run_directory.h"
 
 namespace skygraph {
 
@@ -189,7 +189,8 @@ struct Session {
         return false;
       }
     const long episodes = ck.at("episodes_done").get<long>();
-    if (const std::string e = dir->write("checkpoints/" + checkpointName(episodes), sealCheckpoint(ck));
+    if (const std::string e =
+            dir->write("checkpoints/" + checkpointName(episodes), sealCheckpoint(ck));
         !e.empty()) {
       err << "error: checkpoint: " << escapeControl(e) << "\n";
       return false;
@@ -216,7 +217,8 @@ struct Session {
           << "\n";
     else
       err << " No checkpoint was written for it"
-          << (ck_err.str().empty() ? std::string() : " (" + ck_err.str().substr(0, ck_err.str().size() - 1) + ")")
+          << (ck_err.str().empty() ? std::string()
+                                   : " (" + ck_err.str().substr(0, ck_err.str().size() - 1) + ")")
           << "; once there is room, skygraph-run resume " << dir->path().string()
           << " continues from the checkpoint of episode " << last_checkpoint << "\n";
     return kExitRunFailed;
@@ -261,9 +263,10 @@ struct Session {
                                            ": a module sent a reward that is not a finite number");
         if (const std::string e = logError(); !e.empty())
           return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
-        if (const std::string e = csv.append(std::to_string(r.episode) + ',' + number(r.total_return) + ',' +
-                                              std::to_string(r.steps) + ',' + std::to_string(r.actions) + ',' +
-                                              number(r.sim_time) + ',' + number(wall()));
+        if (const std::string e =
+                csv.append(std::to_string(r.episode) + ',' + number(r.total_return) + ',' +
+                           std::to_string(r.steps) + ',' + std::to_string(r.actions) + ',' +
+                           number(r.sim_time) + ',' + number(wall()));
             !e.empty())
           return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
         ++done;
@@ -287,7 +290,8 @@ struct Session {
       if (progress) out << "\n";
       const std::string failed = "checkpoints/failed-episode-" + std::to_string(done) + ".json";
       const std::string fe = dir->write(failed, sealCheckpoint(checkpoint(wall())));
-      err << "error: episode " << done << ": module '" << f.moduleId() << "': " << escapeControl(f.what());
+      err << "error: episode " << done << ": module '" << f.moduleId()
+          << "': " << escapeControl(f.what());
       if (fe.empty())
         err << "\n  the state at the failure is in " << dir->label(failed)
             << "; the last good checkpoint is kept for resume\n";
@@ -316,14 +320,15 @@ struct Session {
         err << " (the episode in progress was cut short and will run again); checkpoint written.";
       else
         err << " (the episode in progress was cut short); resume continues from the checkpoint of "
-               "episode " << last_checkpoint << ".";
+               "episode "
+            << last_checkpoint << ".";
       err << " Continue with: skygraph-run resume " << dir->path().string() << "\n";
       return kExitInterrupted;
     }
     out << "done: " << done - first << " episodes in " << std::setprecision(3) << elapsed << " s ("
         << std::fixed << std::setprecision(0) << (done - first) / std::max(elapsed, 1e-9)
-        << std::defaultfloat << " episodes/s), last return " << std::setprecision(4) << last_return << ", run directory "
-        << dir->path().string() << "\n";
+        << std::defaultfloat << " episodes/s), last return " << std::setprecision(4) << last_return
+        << ", run directory " << dir->path().string() << "\n";
     return kExitOk;
   }
 };
@@ -382,7 +387,8 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
   if (!s.findLoop(err)) return kExitBadInput;
 
   std::string error;
-  s.dir = RunDirectory::forNewRun(o.out_dir.empty() ? defaultRunDir(o.graph_file) : o.out_dir, error);
+  s.dir =
+      RunDirectory::forNewRun(o.out_dir.empty() ? defaultRunDir(o.graph_file) : o.out_dir, error);
   if (!s.dir) {
     err << "error: " << escapeControl(error) << "\n";
     return kExitBadInput;
@@ -400,15 +406,16 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
                     {"arguments", o.arguments},
                     {"host", hostName()},
                     {"started", isoTime()}};
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"graph.json", jsonText(loaded.frozen, 2)},
-                                   {"run.json", jsonText(run, 2)}}) {
+  for (const auto& [name, text] :
+       {std::pair<const char*, std::string>{"graph.json", jsonText(loaded.frozen, 2)},
+        {"run.json", jsonText(run, 2)}}) {
     if (const std::string e = s.dir->write(name, text + "\n"); !e.empty()) {
       err << "error: " << escapeControl(e) << "\n";
       return kExitRunFailed;
     }
   }
-  for (auto [name, log] : {std::pair<const char*, AppendLog*>{"episodes.csv", &s.csv},
-                           {"events.jsonl", &s.events}})
+  for (auto [name, log] :
+       {std::pair<const char*, AppendLog*>{"episodes.csv", &s.csv}, {"events.jsonl", &s.events}})
     if (const std::string e = s.dir->openLog(name, std::nullopt, *log); !e.empty()) {
       err << "error: " << escapeControl(e) << "\n";
       return kExitRunFailed;
@@ -424,7 +431,8 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
     err << "error: module '" << f.moduleId() << "': " << escapeControl(f.what()) << "\n";
     return kExitBadInput;
   }
-  s.events.append(jsonText(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}})));
+  s.events.append(
+      jsonText(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}})));
   if (const std::string e = s.logError(); !e.empty()) {
     err << "error: " << escapeControl(e) << "\n";
     return kExitRunFailed;
@@ -438,11 +446,16 @@ namespace {
 
 std::string joinArguments(const Json& run) {
   std::string line = "skygraph-run";
-  if (!run.contains("arguments") || !run.at("arguments").is_array()) return line + " run GRAPH --out DIR";
+  if (!run.contains("arguments") || !run.at("arguments").is_array())
+    return line + " run GRAPH --out DIR";
   for (const Json& a : run.at("arguments")) {
     if (!a.is_string()) return "skygraph-run run GRAPH --out DIR";
     const std::string s = a.get<std::string>();
-    const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:+@") == std::string::npos;
+    const bool plain =
+        !s.empty() &&
+        s.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:+@") ==
+            std::string::npos;
     std::string q;
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     line += " " + (plain ? s : "'" + q + "'");
@@ -502,7 +515,8 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
   // that are on disk; the ones skipped are reported, on the terminal and in events.jsonl.
   const auto csv_size = s.dir->fileSize("episodes.csv");
   const auto events_size = s.dir->fileSize("events.jsonl");
-  for (const auto& [name, size] : {std::pair{"episodes.csv", csv_size}, {"events.jsonl", events_size}})
+  for (const auto& [name, size] :
+       {std::pair{"episodes.csv", csv_size}, {"events.jsonl", events_size}})
     if (!size) {
       err << "error: " << s.dir->label(name)
           << " is missing, or is a symbolic link or not a regular file; resume writes nothing "
@@ -578,13 +592,16 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
       m->loadState(saved.at("state"));
     }
   } catch (const std::exception& e) {
-    err << "error: " << ck_path << ": module state does not load: " << escapeControl(e.what()) << "\n";
+    err << "error: " << ck_path << ": module state does not load: " << escapeControl(e.what())
+        << "\n";
     return kExitBadInput;
   }
   // Drop what was written after the checkpoint: those episodes run again.
-  for (auto [name, log, key] : {std::tuple<const char*, AppendLog*, const char*>{"episodes.csv", &s.csv, "csv_bytes"},
-                                {"events.jsonl", &s.events, "events_bytes"}})
-    if (const std::string e = s.dir->openLog(name, ck.at(key).get<std::uintmax_t>(), *log); !e.empty()) {
+  for (auto [name, log, key] :
+       {std::tuple<const char*, AppendLog*, const char*>{"episodes.csv", &s.csv, "csv_bytes"},
+        {"events.jsonl", &s.events, "events_bytes"}})
+    if (const std::string e = s.dir->openLog(name, ck.at(key).get<std::uintmax_t>(), *log);
+        !e.empty()) {
       err << "error: " << escapeControl(e) << "\n";
       return kExitBadInput;
     }

@@ -27,8 +27,7 @@ class DynamicsAllocationNode final : public Module {
   Param<int> every{this, "every", 1, "Record every n-th control step.", {.min = 1}};
   Param<int> max_iterations{this, "max_iterations", 200, "EM iterations in all.", {.min = 1}};
   Param<std::string> save_bfs{this, "save_bfs", "dynamics_bfs.json",
-                              "The BF file written in the run directory.",
-                              {.run_output = true}};
+                              "The BF file written in the run directory.", {.run_output = true}};
 
   Slot<EpisodeInfo> episode_start{this, "episode_start",
                                   handler<&DynamicsAllocationNode::onEpisodeStart>,

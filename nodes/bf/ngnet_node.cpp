@@ -110,7 +110,8 @@ void NGnetNode::reset() {
   }
   if (!save_bfs().empty()) {
     std::string why = "no run directory";
-    if (!graph() || !graph()->writeOutput(save_bfs(), bf::bfFileText(net_->bfs(), allocation()), why))
+    if (!graph() ||
+        !graph()->writeOutput(save_bfs(), bf::bfFileText(net_->bfs(), allocation()), why))
       warn("parameter 'save_bfs': the BFs are not saved: " + why);
   }
 }

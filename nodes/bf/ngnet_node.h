@@ -39,8 +39,7 @@ class NGnetNode final : public Module {
                              "file's folder."};
   Param<std::string> save_bfs{this, "save_bfs", "",
                               "If set, the allocated BFs are written to this file in the run "
-                              "directory, for `bf_file` of a later run.",
-                              {.run_output = true}};
+                              "directory, for `bf_file` of a later run.", {.run_output = true}};
   Param<Eigen::VectorXd> min{this, "min", Eigen::Vector2d(-1.1, -1.1), "Grid start per dimension."};
   Param<Eigen::VectorXd> max{this, "max", Eigen::Vector2d(1.1, 1.1), "Grid end per dimension."};
   Param<Eigen::VectorXd> counts{this, "counts", Eigen::Vector2d(8, 8),

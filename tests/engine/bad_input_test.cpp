@@ -1,5 +1,6 @@
 // Bad input: every graph file in tests/engine/bad_graphs/ must be refused with the exact problem
 // (file:line:column: message) listed here, and the command line must refuse bad arguments.
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -14,8 +15,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "engine/file/graph_file.h"
 #include "tests/support/cli.h"
@@ -418,7 +417,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"seed_leading_space",
                 {"run", tutorialGraph(), "--seed", " 5"},
                 "--seed needs a whole number >= 0, not ' 5'"},
-        BadArgs{"seed_plus", {"run", tutorialGraph(), "--seed", "+5"}, "--seed needs a whole number >= 0, not '+5'"},
+        BadArgs{"seed_plus",
+                {"run", tutorialGraph(), "--seed", "+5"},
+                "--seed needs a whole number >= 0, not '+5'"},
         BadArgs{"seed_past_64_bits",
                 {"run", tutorialGraph(), "--seed", "18446744073709551616"},
                 "--seed needs a whole number >= 0, not '18446744073709551616'"},
@@ -458,13 +459,13 @@ TEST(BadGraphFile, NodeInputFilesMustBeRegularFilesWithinTheLimit) {
   const fs::path huge = dir / "huge.json";
   { std::ofstream(huge) << "{}"; }
   fs::resize_file(huge, JsonLimits{}.max_bytes + 1);  // sparse: costs no disk
-  for (const auto& [file, message] :
-       std::vector<std::pair<std::string, std::string>>{
+  for (const auto& [file, message] : std::vector<std::pair<std::string, std::string>>{
            {"/dev/zero", "cannot read the file: it is not a regular file"},
            {fifo.string(), "cannot read the file: it is not a regular file"},
            {dir.string(), "cannot read the file: it is not a regular file"},
            {huge.string(), "file too large (" + std::to_string(JsonLimits{}.max_bytes + 1) +
-                               " bytes; the limit is " + std::to_string(JsonLimits{}.max_bytes) + ")"}}) {
+                               " bytes; the limit is " + std::to_string(JsonLimits{}.max_bytes) +
+                               ")"}}) {
     const LoadResult r = loadGraphText(mazeReadingBfFile(file), "maze.json", dir, test::registry());
     ASSERT_FALSE(r.ok()) << file;
     ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
@@ -481,7 +482,8 @@ TEST(BadGraphFile, InvalidUtf8IsRefusedWithItsPlace) {
     const LoadResult r = loadGraphText(text, "utf8.json", ".", test::registry());
     ASSERT_FALSE(r.ok());
     ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
-    EXPECT_EQ(r.problems[0].format().substr(0, 47), "utf8.json:2:14: malformed JSON: invalid UTF-8 i")
+    EXPECT_EQ(r.problems[0].format().substr(0, 47),
+              "utf8.json:2:14: malformed JSON: invalid UTF-8 i")
         << r.problems[0].format();
   }
   // Valid multi-byte text is kept as it is.
@@ -509,7 +511,8 @@ TEST(BadGraphFile, FormatVersionIsComparedAsTheWholeNumber) {
 // A loop and `n` counters, each ticked by the loop's control step.
 std::string wideGraph(int n) {
   std::string text = "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}";
-  for (int i = 0; i < n; ++i) text += ",\n{\"id\": \"c" + std::to_string(i) + "\", \"type\": \"Counter\"}";
+  for (int i = 0; i < n; ++i)
+    text += ",\n{\"id\": \"c" + std::to_string(i) + "\", \"type\": \"Counter\"}";
   text += "], \"links\": [";
   for (int i = 0; i < n; ++i)
     text += std::string(i ? ",\n" : "") + "{\"from\": \"loop.control_step\", \"to\": \"c" +
@@ -538,11 +541,13 @@ std::string doublingComposites(int depth) {
   std::string comps;
   for (int i = 0; i < depth; ++i) {
     const std::string inner = i + 1 < depth ? "C" + std::to_string(i + 1) : "Counter";
-    comps += std::string(i ? ", " : "") + "\"C" + std::to_string(i) + "\": {\"nodes\": [{\"id\": \"a\", \"type\": \"" +
-             inner + "\"}, {\"id\": \"b\", \"type\": \"" + inner + "\"}]}";
+    comps += std::string(i ? ", " : "") + "\"C" + std::to_string(i) +
+             "\": {\"nodes\": [{\"id\": \"a\", \"type\": \"" + inner +
+             "\"}, {\"id\": \"b\", \"type\": \"" + inner + "\"}]}";
   }
   return "{\"skygraph\": 1, \"composites\": {" + comps +
-         "},\n \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}, {\"id\": \"x\", \"type\": \"C0\"}]}";
+         "},\n \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}, {\"id\": \"x\", "
+         "\"type\": \"C0\"}]}";
 }
 
 TEST(BadGraphFile, NestedCompositesStopAtTheModuleLimit) {
@@ -558,7 +563,8 @@ TEST(BadGraphFile, NestedCompositesStopAtTheModuleLimit) {
             std::string::npos)
       << r.problems[0].format();
   // Under the limit it loads.
-  const LoadResult small = loadGraphText(doublingComposites(10), "ok.json", ".", test::registry(), o);
+  const LoadResult small =
+      loadGraphText(doublingComposites(10), "ok.json", ".", test::registry(), o);
   ASSERT_TRUE(small.ok()) << formatProblems(small.problems);
   EXPECT_EQ(small.graph->modules().size(), 1025u);
 }
@@ -582,14 +588,16 @@ TEST(BadGraphFile, SetValuesObeyTheLimitsOfFiles) {
 TEST(BadGraphCli, ControlCharactersFromFilesAreEscapedInMessages) {
   const fs::path dir = test::freshDir("bad-graph-escape");
   const fs::path file = dir / "esc.json";
-  std::ofstream(file) << "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"},\n"
-                         " {\"id\": \"x\", \"type\": \"\\u001b]0;owned\\u0007\\u001b[2J\\u009b31m\"}]}";
+  std::ofstream(file)
+      << "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"},\n"
+         " {\"id\": \"x\", \"type\": \"\\u001b]0;owned\\u0007\\u001b[2J\\u009b31m\"}]}";
   const CliResult r = runCli({"validate", file.string()});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\x07'), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("\xc2\x9b"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("unknown node type '\\x1b]0;owned\\x07\\x1b[2J\\u009b31m'"), std::string::npos)
+  EXPECT_NE(r.err.find("unknown node type '\\x1b]0;owned\\x07\\x1b[2J\\u009b31m'"),
+            std::string::npos)
       << r.err;
 }
 

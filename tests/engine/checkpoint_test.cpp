@@ -1,14 +1,15 @@
 // Checkpoints that were damaged or edited, and interrupts that cut an episode short.
+#include "engine/run/checkpoint.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <fstream>
+#include <thread>
 
 #include "engine/core/graph.h"
 #include "engine/run/atomic_file.h"
-#include "engine/run/checkpoint.h"
 #include "engine/run/episode_loop.h"
 #include "tests/support/run_helpers.h"
 
@@ -132,7 +133,8 @@ class CutShort final : public Module {
 
  private:
   void onStep(const StepInfo& s) {
-    if (s.episode >= 15 && s.episode <= 17) std::this_thread::sleep_for(std::chrono::microseconds(300));
+    if (s.episode >= 15 && s.episode <= 17)
+      std::this_thread::sleep_for(std::chrono::microseconds(300));
     if (s.episode == g_cut_episode.load() && s.step == 3) {
       g_cut_episode.store(-1);
       requestInterrupt();
@@ -175,7 +177,8 @@ TEST(Checkpoint, AnEpisodeCutShortIsNotLearnedFromNorCountedAndRunsAgainOnResume
   // A short episode cut (the state before it may not have been kept): resume may go back
   // further, but never starts from a state that learned from the cut episode.
   ASSERT_EQ(run(dir / "short", 5, err), kExitInterrupted) << err;
-  EXPECT_TRUE(err.find("(the episode in progress was cut short and will run again)") != std::string::npos ||
+  EXPECT_TRUE(err.find("(the episode in progress was cut short and will run again)") !=
+                  std::string::npos ||
               err.find("(the episode in progress was cut short); resume continues from the "
                        "checkpoint of episode 0") != std::string::npos)
       << err;

@@ -1,10 +1,9 @@
 // A run killed (SIGKILL: no handler runs) at every phase of writing a checkpoint or its setup
 // files: a resume, or a new start in the same folder, gives the numbers of a run never killed.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <cstring>
 
@@ -76,8 +75,8 @@ TEST(Crash, KilledWhileWritingTheSetupFilesStartsAgainInTheSameFolder) {
       // Not named after the file: the hook matches the file by its path.
       const fs::path dir = test::freshDir("crash-setup-" + std::to_string(n++));
       runKilledAt(dir, phase, file);
-      const bool resumable = std::string(file) == "episode-00000000.json" &&
-                             std::string(phase) == "after_rename";
+      const bool resumable =
+          std::string(file) == "episode-00000000.json" && std::string(phase) == "after_rename";
       auto r = resumable ? test::resume(dir, 40) : test::runGraph(chainRun(dir));
       ASSERT_EQ(r.code, kExitOk) << file << " " << phase << "\n" << r.err;
       EXPECT_EQ(test::csvWithoutWallTime(dir), test::csvWithoutWallTime(whole))

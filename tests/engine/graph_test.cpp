@@ -68,9 +68,9 @@ TEST(Graph, OutputPathNeverTakesTheRunsOwnFiles) {
   Graph g(test::registry(), 1);
   g.setRunDirectory("/runs/r1");
   std::string why;
-  for (const char* name : {"episodes.csv", "graph.json", "run.json", "events.jsonl", "run.lock",
-                           "checkpoints", "checkpoints/episode-00000003.json", "run.json.tmp",
-                           "x/../events.jsonl", ".", "sub/.."}) {
+  for (const char* name :
+       {"episodes.csv", "graph.json", "run.json", "events.jsonl", "run.lock", "checkpoints",
+        "checkpoints/episode-00000003.json", "run.json.tmp", "x/../events.jsonl", ".", "sub/.."}) {
     EXPECT_FALSE(g.outputPath(name, why)) << name;
     EXPECT_NE(why.find("is a file or folder of the run itself"), std::string::npos) << why;
   }

@@ -2,10 +2,9 @@
 // files, symlinks planted in --out, folders that are not runs, two runs at once, a run killed
 // before its first checkpoint, and an edited run.json.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <fstream>
 
@@ -30,7 +29,9 @@ RunOptions chainRun(const fs::path& out, long episodes, std::uint64_t seed = 1) 
   return o;
 }
 
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 // The tutorial maze graph with NGnet's save_bfs set, its episodes cut to a few steps.
 fs::path mazeWithSaveBfs(const fs::path& dir, const std::string& save_bfs) {
@@ -52,7 +53,8 @@ TEST(RunDirSafety, ModuleOutputNamedLikeARunFileIsRefusedAtLoad) {
     LoadResult r = loadGraphFile(file, test::registry());
     ASSERT_FALSE(r.ok()) << name;
     ASSERT_EQ(r.problems.size(), 1u) << name;
-    EXPECT_NE(r.problems[0].message.find("is a file or folder of the run itself"), std::string::npos)
+    EXPECT_NE(r.problems[0].message.find("is a file or folder of the run itself"),
+              std::string::npos)
         << r.problems[0].message;
     EXPECT_GT(r.problems[0].pos.line, 0) << name;
   }
@@ -189,10 +191,11 @@ TEST(RunDirSafety, ARunKilledBeforeItsFirstCheckpointCanBeStartedAgain) {
   writeText(run / "run.json", meta.dump());
   auto r = test::resume(run, std::nullopt);
   EXPECT_EQ(r.code, kExitBadInput);
-  EXPECT_NE(r.err.find("has no checkpoint to resume from: the run stopped before its first "
-                       "episode. Start it again (the same --out is taken) with:\n  skygraph-run run " +
-                       kChain.string() + " --episodes 5 --out " + run.string()),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("has no checkpoint to resume from: the run stopped before its first "
+                 "episode. Start it again (the same --out is taken) with:\n  skygraph-run run " +
+                 kChain.string() + " --episodes 5 --out " + run.string()),
+      std::string::npos)
       << r.err;
   // And that is taken: the run starts again in the same folder.
   const fs::path whole = dir / "whole";
@@ -223,7 +226,8 @@ TEST(RunDirSafety, KeepCheckpointsZeroInRunJsonIsRefused) {
     EXPECT_EQ(r.code, kExitBadInput) << bad;
     EXPECT_NE(r.err.find("\"keep_checkpoints\" must be a whole number >= 1"), std::string::npos)
         << r.err;
-    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "checkpoints"), fs::directory_iterator()), 3);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "checkpoints"), fs::directory_iterator()),
+              3);
   }
   RunOptions zero = chainRun(test::freshDir("rds-keep0-run"), 5);
   zero.keep_checkpoints = 0;

@@ -1,15 +1,13 @@
 // Write errors while a run goes: a full disk, `ulimit -f`, a failing fsync or rename. Each stops
 // the run with exit 3 and the file's name; episodes.csv keeps whole rows only; a resume once
 // there is room gives the numbers of a run that never failed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
-
-#include <fcntl.h>
 
 #include "engine/run/atomic_file.h"
 #include "tests/support/run_helpers.h"
@@ -77,7 +75,8 @@ TEST(WriteErrors, ADiskThatFillsAtAnyByteStopsWithCode3AndResumeCompletesTheRun)
     expectWholeRows(dir);
     auto res = test::resume(dir, 300);
     ASSERT_EQ(res.code, kExitOk) << "budget " << budget << "\n" << res.err;
-    EXPECT_EQ(test::csvWithoutWallTime(dir), test::csvWithoutWallTime(whole)) << "budget " << budget;
+    EXPECT_EQ(test::csvWithoutWallTime(dir), test::csvWithoutWallTime(whole))
+        << "budget " << budget;
   }
 }
 

@@ -104,7 +104,9 @@ TEST(BfFile, MissingBfFileIsALoadError) {
   const std::string text = formatProblems(lr.problems);
   EXPECT_NE(text.find("node 'bf' (NGnet): parameter 'bf_file': BF file '"), std::string::npos)
       << text;
-  EXPECT_NE(text.find("no_such_bfs.json': cannot read the file: it does not exist"), std::string::npos) << text;
+  EXPECT_NE(text.find("no_such_bfs.json': cannot read the file: it does not exist"),
+            std::string::npos)
+      << text;
 }
 
 }  // namespace
