@@ -326,9 +326,10 @@ class Loader {
       } else if (def.is_string()) {
         const SourceFile* lib = loadLibrary(f, def.get<std::string>(), p);
         // Asked of the file itself: a composite it defines may have failed for its own reasons.
-        auto defines = [&](const Json& lib_doc) {
+        // Through a copy: clang 14 cannot capture a structured binding (the fuzz build).
+        auto defines = [&, comp = name](const Json& lib_doc) {
           return lib_doc.contains("composites") && lib_doc["composites"].is_object() &&
-                 lib_doc["composites"].contains(name);
+                 lib_doc["composites"].contains(comp);
         };
         if (lib && !defines(lib->src.value))
           problemAt(f, p, "library '" + def.get<std::string>() + "' defines no composite '" +

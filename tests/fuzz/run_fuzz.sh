@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Runs each fuzz target for a bounded time (default 60 s) on its seeds: the shipped graphs and
+# the bad-input files for the loader, the checkpoints in seeds/ for the checkpoint reader. First
+# every file in regressions/ (inputs that once crashed) must pass. A crash found is written to
+# regressions/ and fails the script; commit it with the fix.
+#   tests/fuzz/run_fuzz.sh [SECONDS]      (build: see SKYGRAPH_FUZZ in CMakeLists.txt)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${1:-60}
+bin=${FUZZ_BUILD:-build-fuzz}/bin
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+run() {
+  local target=$1
+  shift
+  mkdir -p "$work/$target"
+  local old=(tests/fuzz/regressions/"$target"-*)
+  if [ -e "${old[0]}" ]; then "$bin/$target" -runs=0 "${old[@]}"; fi
+  "$bin/$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="tests/fuzz/regressions/$target-" -print_final_stats=1 \
+    "$work/$target" "$@"
+}
+
+run graph_loader_fuzz graphs tests/engine/bad_graphs tests/engine/graphs
+run checkpoint_fuzz tests/fuzz/seeds/checkpoint
