@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -107,13 +108,20 @@ class Graph {
   void setRunDirectory(std::filesystem::path dir) { run_dir_ = std::move(dir); }
   // `relative` inside the run directory, or nothing (and why) for an absolute path, one that
   // climbs out with "..", or when there is no run directory.
+  // The run's own files and folders (episodes.csv, checkpoints/, ...) are refused too.
   std::optional<std::filesystem::path> outputPath(const std::string& relative,
                                                   std::string& why) const;
+  // Writes a module's output file at outputPath(relative), atomically and never through a
+  // symlink. Returns the path written, or nothing (and why).
+  std::optional<std::filesystem::path> writeOutput(const std::string& relative,
+                                                   std::string_view data, std::string& why) const;
 
  private:
   const NodeRegistry& registry_;
   std::uint64_t seed_;
   std::vector<std::unique_ptr<Module>> modules_;
+  // find() by hash: a graph of 100,000 modules loads in linear time.
+  std::unordered_map<std::string, Module*> by_id_;
   std::vector<Link> links_;
   std::vector<GraphListener*> listeners_;
   mutable std::mutex pending_mutex_;
