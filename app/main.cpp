@@ -2,14 +2,16 @@
 //   skygraph [GRAPH] [--run-episodes N] [--seed S] [--screenshot FILE.png]
 //            [--screenshot-plot FILE.png] [--screenshot-maze FILE.png]
 //            [--screenshot-robot FILE.png] [--theme light|dark] [--window-size WxH]
-//            [--presentation] [--start-page]
+//            [--presentation] [--start-page] [--auto-layout]
 // With --run-episodes, the graph runs N episodes flat out; the screenshots are taken when they
 // are done, and then the program exits (0 on success): the scripted mode for docs and tests.
+#include <QAction>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QTimer>
 #include <cstdio>
 
+#include "app/canvas/graph_view.h"
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
 #include "app/robot/robot_view.h"
@@ -41,7 +43,9 @@ int main(int argc, char** argv) {
   QCommandLineOption size("window-size", "The window's size in scripted mode (default 1600x1000).", "WxH");
   QCommandLineOption presentation("presentation", "Start in presentation mode (fonts for a projector).");
   QCommandLineOption start_page("start-page", "Show the start page (with --screenshot: its picture).");
-  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme, size, presentation, start_page});
+  QCommandLineOption auto_layout("auto-layout", "Lay the opened graph out (Arrange > Auto-layout).");
+  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme, size, presentation, start_page,
+                  auto_layout});
   cli.process(app);
 
   const bool scripted = cli.isSet(episodes) || cli.isSet(shot) || cli.isSet(shot_plot) ||
@@ -81,6 +85,11 @@ int main(int argc, char** argv) {
   // A seed given here wins over the graph's own "run" section.
   if (cli.isSet(seed)) window.setSeed(cli.value(seed).toInt());
   if (cli.isSet(presentation)) window.setPresentation(true);
+  if (cli.isSet(auto_layout)) {
+    for (QAction* a : window.view()->arrangeActions())
+      if (a->objectName() == "autoLayout") a->trigger();
+    window.view()->fitAll();
+  }
   if (cli.isSet(start_page) || (files.isEmpty() && !scripted)) window.showStartPage();
   if (!scripted) return QApplication::exec();
 

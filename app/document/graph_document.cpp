@@ -322,6 +322,35 @@ Problems GraphDocument::validate() const {
   return problems;
 }
 
+Problems GraphDocument::readiness() const {
+  Problems out;
+  const std::string file = path_.isEmpty() ? std::string("untitled") : str(path_);
+  auto linked = [&](const QString& label, bool as_source) {
+    for (const DocLink& l : links_)
+      if ((as_source ? l.from : l.to) == label) return true;
+    return false;
+  };
+  for (const DocNode& n : nodes_) {
+    const NodeType* t = nodeType(n.type);
+    if (!t) continue;
+    // A learner, by its ports: it takes rewards and sends actions (the EpisodeLoop takes rewards
+    // only, to sum the return).
+    const PortSpec* reward = t->port("reward");
+    const PortSpec* action = t->port("action");
+    if (!reward || reward->kind != PortKind::EventIn || !action || action->kind != PortKind::EventOut)
+      continue;
+    if (!linked(n.id + ".reward", false))
+      out.push_back({file, {}, "not ready: node '" + str(n.id) + "' (" + str(n.type) +
+                                   "): slot 'reward' is not linked, so no reward reaches this learner"});
+    const PortSpec* wire = t->port("continuous_action");
+    if (!linked(n.id + ".action", true) &&
+        !(wire && linked(n.id + ".continuous_action", true)))
+      out.push_back({file, {}, "not ready: node '" + str(n.id) + "' (" + str(n.type) +
+                                   "): signal 'action' is not linked, so its actions reach nothing"});
+  }
+  return out;
+}
+
 void GraphDocument::touch() {
   const bool was = dirty_;
   dirty_ = true;

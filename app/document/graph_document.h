@@ -87,6 +87,10 @@ class GraphDocument : public QObject {
   // file, each problem names that file and its line; once edited, the file and no line (the
   // lines on disk no longer hold the graph); a new graph is "untitled".
   Problems validate() const;
+  // What keeps a graph the engine would load from learning anything: a learner that no reward
+  // reaches (its "reward" slot unlinked) or whose actions go nowhere (its "action" signal
+  // unlinked). Each names the node and the port.
+  Problems readiness() const;
 
   // Raw edits; the undo commands call these, and each emits its signal.
   void insertNode(const DocNode& n, int index = -1);

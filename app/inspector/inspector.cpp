@@ -97,7 +97,18 @@ Inspector::Inspector(GraphDocument* doc, QUndoStack* undo, QWidget* parent)
   connect(doc_, &GraphDocument::paramChanged, this, &Inspector::onParamChanged);
   connect(doc_, &GraphDocument::graphParamChanged, this, &Inspector::onGraphParamChanged);
   connect(doc_, &GraphDocument::infoChanged, this, [this] {
-    if (node_.isEmpty()) scheduleRebuild();
+    if (!node_.isEmpty()) return;
+    // In place, as for parameters: the field the user typed in keeps its focus.
+    title_->setText(tr("<b>Graph</b> %1").arg(doc_->name().toHtmlEscaped()));
+    if (auto* name = qobject_cast<QLineEdit*>(editor("@name")); name && name->text() != doc_->name()) {
+      const QSignalBlocker block(name);
+      name->setText(doc_->name());
+    }
+    if (auto* desc = qobject_cast<QPlainTextEdit*>(editor("@description"));
+        desc && desc->toPlainText() != doc_->description()) {
+      const QSignalBlocker block(desc);
+      desc->setPlainText(doc_->description());
+    }
   });
   connect(doc_, &GraphDocument::nodeRemoved, this, [this](const QString& id) {
     if (id == node_) showNode({});

@@ -478,7 +478,9 @@ void MainWindow::refreshProblems() {
   problems_->clear();
   QHash<QString, QStringList> by_node;
   static const QRegularExpression re("node '([^'/]+)");
-  for (const Problem& p : doc_->validate()) {
+  Problems all = doc_->validate();
+  for (Problem& p : doc_->readiness()) all.push_back(std::move(p));
+  for (const Problem& p : all) {
     const QString text = QString::fromStdString(p.format());
     addProblem(text);
     const auto m = re.match(QString::fromStdString(p.message));

@@ -1,5 +1,5 @@
 # libFuzzer targets (SKYGRAPH_FUZZ=ON, clang only); their seed corpus is the shipped graphs, the
-# bad-input files and a few checkpoints, and crashes found are kept in corpus/ as regressions.
+# bad-input files and a few checkpoints; crashes found are kept in regressions/.
 foreach(name graph_loader_fuzz checkpoint_fuzz)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE skygraph_engine)

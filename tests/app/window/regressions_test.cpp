@@ -1,5 +1,6 @@
 // Bugs a teacher or a researcher met in the window, each driven as they met it.
 #include <QAction>
+#include <QDirIterator>
 #include <QFile>
 #include <QInputDialog>
 #include <QLineEdit>
@@ -254,6 +255,30 @@ class RegressionsTest : public QObject {
     QAction* save_as = actionNamed(w_.get(), "Save As...");
     QVERIFY(save_as);
     QVERIFY(save_as->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S)));
+  }
+
+  // "Ready to run" was said of a learner no reward reached; now Problems names the port.
+  void readyToRunSaysWhatIsMissing() {
+    QVERIFY(w_->openFile(source("graphs/tutorial/maze2d_radial.json")));
+    QCOMPARE(w_->problemsList()->item(0)->text(), QString("No problems: the graph is ready to run."));
+    DocLink reward;
+    for (const DocLink& l : w_->document()->links())
+      if (l.to == "learner.reward") reward = l;
+    QVERIFY(!reward.from.isEmpty());
+    w_->document()->removeLink(reward);
+    QStringList texts;
+    for (int i = 0; i < w_->problemsList()->count(); ++i) texts << w_->problemsList()->item(i)->text();
+    QVERIFY2(texts.join('\n').contains("node 'learner' (QLambda): slot 'reward' is not linked"), qPrintable(texts.join('\n')));
+    // Every shipped graph is ready as shipped.
+    GraphDocument doc(registry_);
+    QDirIterator it(source("graphs"), {"*.json"}, QDir::Files, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+      const QString f = it.next();
+      if (f.contains("/bfs/")) continue;
+      QVERIFY(doc.load(f).isEmpty());
+      const Problems p = doc.readiness();
+      QVERIFY2(p.empty(), qPrintable(f + ": " + QString::fromStdString(p.empty() ? "" : p.front().message)));
+    }
   }
 
   // Saving reordered every key; now a moved node changes its two coordinates and nothing else.

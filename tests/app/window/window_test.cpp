@@ -168,7 +168,10 @@ class WindowTest : public QObject {
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {
     MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
     QVERIFY(w.openFile(source("tests/engine/bad_graphs/several_problems.json")));
-    QCOMPARE(w.problemsList()->count(), 7);
+    // The loader's seven, and what keeps the learner from learning: no reward, no action out.
+    QCOMPARE(w.problemsList()->count(), 9);
+    QVERIFY(w.problemsList()->item(7)->text().contains("slot 'reward' is not linked"));
+    QVERIFY(w.problemsList()->item(8)->text().contains("signal 'action' is not linked"));
     QVERIFY(!w.startRun(5));
   }
 
