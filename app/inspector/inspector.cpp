@@ -525,19 +525,23 @@ void Inspector::setGraphText(const char* key, const QString& text) {
   undo_->push(new SetInfoCommand(doc_, key, text));
 }
 
+QString Inspector::newParamNameProblem(const QString& name) const {
+  static const QRegularExpression valid("^[A-Za-z_][A-Za-z0-9_]*$");
+  if (!valid.match(name).hasMatch())
+    return tr("'%1' is not a parameter name (a letter, then letters, digits or '_')").arg(name);
+  if (doc_->graphParams().contains(name.toStdString()))
+    return tr("the graph has a parameter '%1' already").arg(name);
+  return {};
+}
+
 void Inspector::addGraphParam() {
   bool ok = false;
   const QString name = QInputDialog::getText(this, tr("Add graph parameter"),
                                              tr("Name (a letter, then letters, digits or '_'):"),
                                              QLineEdit::Normal, QString(), &ok);
   if (!ok) return;
-  static const QRegularExpression valid("^[A-Za-z_][A-Za-z0-9_]*$");
-  if (!valid.match(name).hasMatch()) {
-    setError(tr("'%1' is not a parameter name (a letter, then letters, digits or '_')").arg(name));
-    return;
-  }
-  if (doc_->graphParams().contains(name.toStdString())) {
-    setError(tr("the graph has a parameter '%1' already").arg(name));
+  if (const QString why = newParamNameProblem(name); !why.isEmpty()) {
+    setError(why);
     return;
   }
   const Json before = doc_->toJson();
@@ -551,13 +555,8 @@ void Inspector::renameGraphParam(const QString& name) {
   const QString to = QInputDialog::getText(this, tr("Rename graph parameter"), tr("New name:"),
                                            QLineEdit::Normal, name, &ok);
   if (!ok || to == name) return;
-  static const QRegularExpression valid("^[A-Za-z_][A-Za-z0-9_]*$");
-  if (!valid.match(to).hasMatch()) {
-    setError(tr("'%1' is not a parameter name (a letter, then letters, digits or '_')").arg(to));
-    return;
-  }
-  if (doc_->graphParams().contains(to.toStdString())) {
-    setError(tr("the graph has a parameter '%1' already").arg(to));
+  if (const QString why = newParamNameProblem(to); !why.isEmpty()) {
+    setError(why);
     return;
   }
   const Json before = doc_->toJson();

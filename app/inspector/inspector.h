@@ -65,6 +65,8 @@ class Inspector : public QWidget {
   void setError(const QString& text);
   QString noteText(const ParamSpec& spec, bool is_set) const;
 
+  // Why `name` cannot be a new graph parameter, or empty.
+  QString newParamNameProblem(const QString& name) const;
   void addGraphParam();
   void renameGraphParam(const QString& name);
   void removeGraphParam(const QString& name);

@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QLabel>
 #include <QListWidget>
 #include <QMenuBar>
@@ -16,35 +17,34 @@
 #include <QScreen>
 #include <QSettings>
 #include <QSpinBox>
+#include <QStackedWidget>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QStyleFactory>
+#include <QTextBrowser>
 #include <QToolBar>
 #include <QUndoStack>
-
-#include "app/canvas/graph_scene.h"
-#include "app/document/commands.h"
-#include "app/document/composites.h"
-#include "app/document/graph_shape.h"
-#include "app/window/composite_editor.h"
-#include "app/window/start_page.h"
-#include "app/canvas/find_bar.h"
 #include <QVBoxLayout>
-#include "app/help/node_help.h"
-#include <QInputDialog>
-#include <QStackedWidget>
-#include <QTextBrowser>
+
+#include "app/canvas/find_bar.h"
+#include "app/canvas/graph_scene.h"
 #include "app/canvas/graph_view.h"
 #include "app/canvas/node_item.h"
 #include "app/canvas/palette.h"
+#include "app/document/commands.h"
+#include "app/document/composites.h"
+#include "app/document/graph_shape.h"
+#include "app/help/node_help.h"
 #include "app/inspector/inspector.h"
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
-#include "app/run/probes.h"
-#include "app/run/maze_sampler.h"
 #include "app/robot/robot_sampler.h"
 #include "app/robot/robot_view.h"
+#include "app/run/maze_sampler.h"
+#include "app/run/probes.h"
+#include "app/window/composite_editor.h"
+#include "app/window/start_page.h"
 #include "engine/run/atomic_file.h"
 
 namespace skygraph::app {
@@ -208,6 +208,7 @@ void MainWindow::buildDocks() {
   QDockWidget* help_dock = dock(tr("Help"), "help", help_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("curve"), help_dock);
   help_dock->hide();
+  findChild<QDockWidget*>("curve")->raise();  // the learning curve is what a run shows first
   maze_ = new MazeView(this);
   QDockWidget* maze_dock = dock(tr("Maze"), "maze", maze_, Qt::RightDockWidgetArea);
   // The robot view shares the maze's place, as a tab; closed until a run's graph has a robot to

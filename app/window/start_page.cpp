@@ -90,7 +90,6 @@ StartPage::StartPage(const NodeRegistry& registry, const QString& graphs_dir, QW
   v->addWidget(recent_label_);
   recent_ = new QListWidget;
   recent_->setObjectName("recentFiles");
-  recent_->setMaximumHeight(110);
   connect(recent_, &QListWidget::itemActivated, this,
           [this](QListWidgetItem* item) { Q_EMIT openRequested(item->data(Qt::UserRole).toString()); });
   connect(recent_, &QListWidget::itemClicked, this,
@@ -155,6 +154,9 @@ void StartPage::setRecentFiles(const QStringList& files) {
     item->setData(Qt::UserRole, f);
     item->setToolTip(f);
   }
+  // As tall as its rows, up to five; the shipped graphs below stay in view.
+  const int rows = std::min<int>(5, static_cast<int>(files.size()));
+  recent_->setFixedHeight(rows * recent_->sizeHintForRow(0) + 2 * recent_->frameWidth() + 4);
   recent_->setVisible(!files.isEmpty());
   recent_label_->setVisible(!files.isEmpty());
 }

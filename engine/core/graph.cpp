@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <unordered_map>
 
 #include "engine/core/link_check.h"
@@ -235,8 +236,8 @@ void Graph::resetAll() {
     while (!stack.empty()) {
       Frame& f = stack.back();
       const auto& ports = modules_[f.module]->ports();
-      bool descended = false;
-      while (f.port < ports.size() && !descended) {
+      std::optional<size_t> source;  // a module this one pulls from, not reset yet
+      while (f.port < ports.size() && !source) {
         PortBase* p = ports[f.port];
         if (p->kind() != PortKind::DataIn || f.peer >= p->peers().size()) {
           ++f.port;
@@ -244,16 +245,18 @@ void Graph::resetAll() {
           continue;
         }
         const auto it = index.find(&p->peers()[f.peer++]->owner());
-        if (it != index.end() && state[it->second] == 0) {
-          state[it->second] = 1;
-          stack.push_back({it->second});
-          descended = true;
-        }
+        if (it != index.end() && state[it->second] == 0) source = it->second;
       }
-      if (descended) continue;
-      modules_[f.module]->reset();
-      state[f.module] = 2;
+      if (source) {
+        // Pushed only once `f` is no longer used: the push may move every frame.
+        state[*source] = 1;
+        stack.push_back({*source});
+        continue;
+      }
+      const size_t done = f.module;
       stack.pop_back();
+      modules_[done]->reset();
+      state[done] = 2;
     }
   }
 }

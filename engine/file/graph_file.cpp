@@ -126,6 +126,7 @@ class Loader {
     buildScope(*main, "", doc, "", graph_params, scope, stack, "graph parameter");
     checkRequiredLinks();
     checkLoop(*main);
+    checkUnusedComposites(graph_params);
 
     result_.frozen = freeze(doc, graph_params);
     if (result_.problems.empty()) result_.graph = std::move(graph_);
@@ -527,6 +528,26 @@ class Loader {
     }
     entry.module = &graph_->add(std::move(m), full_id);
     node_places_[entry.module] = {&f, p};
+  }
+
+  // A composite no node uses is checked as well, as one instance with its own defaults in a
+  // graph of its own: the first user to add it to a graph would otherwise be the one to find it
+  // broken. Run last: the scratch modules are gone before anything looks modules up again.
+  void checkUnusedComposites(const ParamScope& graph_params) {
+    const auto used = used_composites_;
+    for (const auto& [name, def] : composites_) {
+      if (used.count(name)) continue;
+      auto scratch = std::make_unique<Graph>(registry_, options_.seed);
+      std::swap(graph_, scratch);
+      Scope scope;
+      std::vector<std::string> stack;
+      ScopeEntry& entry = scope[name];
+      entry.composite = name;
+      buildComposite(*def.file, def.pointer, name, def, Json::object(), graph_params, entry, stack,
+                     "graph parameter");
+      std::swap(graph_, scratch);
+    }
+    used_composites_ = used;  // the frozen graph copies only what it uses
   }
 
   void buildComposite(const SourceFile& f, const std::string& p, const std::string& full_id,

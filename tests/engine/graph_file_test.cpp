@@ -101,6 +101,25 @@ TEST(GraphFile, RunSectionGivesDefaults) {
   EXPECT_EQ(r.default_seed, 9u);
 }
 
+// A composite no node uses is checked all the same, where it is written; one that is fine adds
+// no module to the graph.
+TEST(GraphFile, UnusedCompositesAreCheckedToo) {
+  const std::string text = R"({"skygraph": 1, "composites": {
+    "Broken": {"nodes": [{"id": "a", "type": "NoSuchType"}], "links": []},
+    "Fine": {"nodes": [{"id": "c", "type": "Counter"}], "links": []}},
+  "nodes": [{"id": "loop", "type": "EpisodeLoop"}]})";
+  LoadResult r = loadGraphText(text, "t.json", ".", test::registry());
+  ASSERT_EQ(r.problems.size(), 1u) << formatProblems(r.problems);
+  EXPECT_EQ(r.problems[0].format(), "t.json:2:46: node 'Broken/a': unknown node type 'NoSuchType'");
+
+  const std::string fine = R"({"skygraph": 1, "composites": {
+    "Fine": {"nodes": [{"id": "c", "type": "Counter"}], "links": []}},
+  "nodes": [{"id": "loop", "type": "EpisodeLoop"}]})";
+  LoadResult ok = loadGraphText(fine, "t.json", ".", test::registry());
+  ASSERT_TRUE(ok.ok()) << formatProblems(ok.problems);
+  EXPECT_EQ(ok.graph->modules().size(), 1u);
+}
+
 TEST(GraphFile, MigrationRefusesVersionsItDoesNotKnow) {
   Json doc = {{"skygraph", 1}};
   std::string why;

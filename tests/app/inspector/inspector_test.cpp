@@ -19,6 +19,7 @@
 #include "app/inspector/inspector.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "tests/support/app_window.h"
 
 using namespace skygraph;
 // QCOMPARE would look for conversions of a JSON value to every type QTest compares.
@@ -65,11 +66,8 @@ class InspectorTest : public QObject {
   }
 
   void init() {
-    w_ = std::make_unique<MainWindow>(registry_, MainWindow::Options{.offer_recovery = false, .restore_settings = false});
-    w_->resize(1280, 720);
-    w_->show();
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    w_ = test::shownWindow(registry_);
+    QVERIFY(w_);
     QVERIFY(w_->openFile(source("graphs/tutorial/maze2d_radial.json")));
   }
 

@@ -9,6 +9,7 @@
 #include "app/canvas/graph_scene.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "tests/support/app_window.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -39,8 +40,8 @@ class BadFilesTest : public QObject {
     registerAllNodes(registry_);
   }
   void init() {
-    w_ = std::make_unique<MainWindow>(registry_, MainWindow::Options{.offer_recovery = false, .restore_settings = false});
-    w_->show();
+    w_ = test::shownWindow(registry_);
+    QVERIFY(w_);
     QVERIFY(w_->openFile(QString(SKYGRAPH_SOURCE_DIR) + "/graphs/tutorial/chain_walk.json"));
   }
   void cleanup() { w_.reset(); }

@@ -23,6 +23,7 @@
 #include "app/plots/learning_curve.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "tests/support/app_window.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -55,11 +56,8 @@ class RegressionsTest : public QObject {
     registerAllNodes(registry_);
   }
   void init() {
-    w_ = std::make_unique<MainWindow>(registry_, MainWindow::Options{.offer_recovery = false, .restore_settings = false});
-    w_->resize(1280, 720);
-    w_->show();
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    w_ = test::shownWindow(registry_);
+    QVERIFY(w_);
   }
   void cleanup() { w_.reset(); }
 

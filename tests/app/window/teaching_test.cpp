@@ -15,6 +15,7 @@
 #include "app/window/main_window.h"
 #include "app/window/start_page.h"
 #include "nodes/register_all.h"
+#include "tests/support/app_window.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -32,11 +33,8 @@ class TeachingTest : public QObject {
     registerAllNodes(registry_);
   }
   void init() {
-    w_ = std::make_unique<MainWindow>(registry_, MainWindow::Options{.offer_recovery = false, .restore_settings = false});
-    w_->resize(1280, 720);
-    w_->show();
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    w_ = test::shownWindow(registry_);
+    QVERIFY(w_);
   }
   void cleanup() {
     w_->setPresentation(false);
