@@ -28,7 +28,9 @@ namespace skygraph::app {
 
 namespace {
 
-QString qstr(const std::string& s) { return QString::fromStdString(s); }
+QString qstr(const std::string& s) {
+  return QString::fromStdString(s);
+}
 
 // What a typed value reads as in a line edit: JSON, with bare strings unquoted.
 QString asText(const Json& v) {
@@ -100,7 +102,8 @@ Inspector::Inspector(GraphDocument* doc, QUndoStack* undo, QWidget* parent)
     if (!node_.isEmpty()) return;
     // In place, as for parameters: the field the user typed in keeps its focus.
     title_->setText(tr("<b>Graph</b> %1").arg(doc_->name().toHtmlEscaped()));
-    if (auto* name = qobject_cast<QLineEdit*>(editor("@name")); name && name->text() != doc_->name()) {
+    if (auto* name = qobject_cast<QLineEdit*>(editor("@name"));
+        name && name->text() != doc_->name()) {
       const QSignalBlocker block(name);
       name->setText(doc_->name());
     }
@@ -138,15 +141,20 @@ QWidget* Inspector::editor(const QString& name) const {
   return it == rows_.end() ? nullptr : it->editor.data();
 }
 
-QString Inspector::errorText() const { return error_->text(); }
+QString Inspector::errorText() const {
+  return error_->text();
+}
 
-void Inspector::setError(const QString& text) { error_->setText(text); }
+void Inspector::setError(const QString& text) {
+  error_->setText(text);
+}
 
 bool Inspector::eventFilter(QObject* watched, QEvent* event) {
   // A wheel over a number field the user did not click scrolls the inspector, as in every
   // settings panel; it must not change the value under the pointer by accident.
   if (event->type() == QEvent::FocusOut && watched->objectName() == "graph_description") {
-    if (auto* d = qobject_cast<QPlainTextEdit*>(watched)) setGraphText("description", d->toPlainText());
+    if (auto* d = qobject_cast<QPlainTextEdit*>(watched))
+      setGraphText("description", d->toPlainText());
   }
   if (event->type() == QEvent::Wheel) {
     auto* w = qobject_cast<QWidget*>(watched);
@@ -209,8 +217,9 @@ QString Inspector::noteText(const ParamSpec& spec, bool is_set) const {
   if (spec.limits.required)
     facts << tr("required");
   else
-    facts << tr("default %1").arg(asText(spec.default_value).isEmpty() ? QStringLiteral("\"\"")
-                                                                        : asText(spec.default_value));
+    facts << tr("default %1")
+                 .arg(asText(spec.default_value).isEmpty() ? QStringLiteral("\"\"")
+                                                           : asText(spec.default_value));
   const std::string range = formatRange(spec.limits.min, spec.limits.max);
   if (!range.empty()) facts << qstr(range);
   if (!spec.limits.unit.empty()) facts << tr("unit %1").arg(qstr(spec.limits.unit));
@@ -229,7 +238,8 @@ QWidget* Inspector::editorFor(const ParamSpec& spec, const Json& current, const 
   if (!reference && t == "bool") {
     auto* c = new QCheckBox;
     c->setChecked(current.is_boolean() && current.get<bool>());
-    connect(c, &QCheckBox::toggled, this, [this, node, name](bool on) { commit(node, name, Json(on)); });
+    connect(c, &QCheckBox::toggled, this,
+            [this, node, name](bool on) { commit(node, name, Json(on)); });
     kind = Kind::Check;
     w = c;
   } else if (!reference && t == "string" && !spec.limits.choices.empty()) {
@@ -248,7 +258,8 @@ QWidget* Inspector::editorFor(const ParamSpec& spec, const Json& current, const 
                                 : std::numeric_limits<int>::max());
     s->setValue(static_cast<int>(current.get<double>()));
     s->setKeyboardTracking(false);
-    connect(s, &QSpinBox::valueChanged, this, [this, node, name](int v) { commit(node, name, Json(v)); });
+    connect(s, &QSpinBox::valueChanged, this,
+            [this, node, name](int v) { commit(node, name, Json(v)); });
     kind = Kind::Int;
     w = s;
   } else if (!reference && t == "real" && current.is_number()) {
@@ -296,7 +307,8 @@ QToolButton* Inspector::paramMenu(const QString& node, const ParamSpec& spec) {
   QMenu* use = menu->addMenu(tr("Use graph parameter"));
   for (const auto& [param, decl] : doc_->graphParams().items()) {
     const QString p = qstr(param);
-    use->addAction("$" + p, this, [this, node, name, p] { commit(node, name, Json(("$" + p).toStdString())); });
+    use->addAction("$" + p, this,
+                   [this, node, name, p] { commit(node, name, Json(("$" + p).toStdString())); });
   }
   use->setEnabled(!use->isEmpty());
   b->setMenu(menu);
@@ -364,9 +376,9 @@ void Inspector::rebuild() {
   const NodeType* type = n ? doc_->nodeType(n->type) : nullptr;
   if (!n || !type) {
     title_->setText(tr("<b>%1</b>").arg(node_.toHtmlEscaped()));
-    help_->setText(n ? tr("Unknown node type '%1': no composite or built-in type has this name.")
-                           .arg(n->type)
-                     : QString());
+    help_->setText(
+        n ? tr("Unknown node type '%1': no composite or built-in type has this name.").arg(n->type)
+          : QString());
     more_->hide();
     return;
   }
@@ -375,12 +387,14 @@ void Inspector::rebuild() {
 
 void Inspector::buildGraphRows() {
   title_->setText(tr("<b>Graph</b> %1").arg(doc_->name().toHtmlEscaped()));
-  help_->setText(tr("Nothing selected: the graph's name, description and parameters. Node "
-                    "parameters refer to a graph parameter as \"$name\"."));
+  help_->setText(
+      tr("Nothing selected: the graph's name, description and parameters. Node "
+         "parameters refer to a graph parameter as \"$name\"."));
   more_->hide();
   auto* name = new QLineEdit(doc_->name());
   name->setObjectName("graph_name");
-  connect(name, &QLineEdit::editingFinished, this, [this, name] { setGraphText("name", name->text()); });
+  connect(name, &QLineEdit::editingFinished, this,
+          [this, name] { setGraphText("name", name->text()); });
   form_->addRow(tr("name"), name);
   rows_.insert(QStringLiteral("@name"), Row{name, nullptr, Kind::Text});
   auto* desc = new QPlainTextEdit(doc_->description());
@@ -396,7 +410,8 @@ void Inspector::buildGraphRows() {
     const QString n = qstr(pname);
     auto* e = new QLineEdit(asText(value));
     e->setObjectName("param_" + n);
-    connect(e, &QLineEdit::editingFinished, this, [this, n, e] { commitGraphParam(n, fromText(e->text())); });
+    connect(e, &QLineEdit::editingFinished, this,
+            [this, n, e] { commitGraphParam(n, fromText(e->text())); });
     auto* b = new QToolButton;
     b->setText(QStringLiteral("⋯"));
     b->setAutoRaise(true);
@@ -493,10 +508,10 @@ void Inspector::onParamChanged(const QString& id, const QString& name) {
   const bool is_set = n->params.contains(spec->name);
   const Json value = is_set ? n->params[spec->name] : spec->default_value;
   // A spin box that was a reference's line edit (or the reverse) needs another editor.
-  const bool fits = (it->kind == Kind::Text) == (isReference(value) || (spec->type->name != "bool" &&
-                                                                        spec->type->name != "int" &&
-                                                                        spec->type->name != "real" &&
-                                                                        spec->limits.choices.empty()));
+  const bool fits =
+      (it->kind == Kind::Text) ==
+      (isReference(value) || (spec->type->name != "bool" && spec->type->name != "int" &&
+                              spec->type->name != "real" && spec->limits.choices.empty()));
   if (!fits || !showValue(*it, value)) {
     scheduleRebuild();
     return;
@@ -547,7 +562,8 @@ void Inspector::addGraphParam() {
   const Json before = doc_->toJson();
   Json after = before;
   after["params"][name.toStdString()] = 0;
-  undo_->push(new ReplaceDocumentCommand(doc_, before, after, tr("Add graph parameter %1").arg(name)));
+  undo_->push(
+      new ReplaceDocumentCommand(doc_, before, after, tr("Add graph parameter %1").arg(name)));
 }
 
 void Inspector::renameGraphParam(const QString& name) {
@@ -568,7 +584,8 @@ void Inspector::renameGraphParam(const QString& name) {
 void Inspector::removeGraphParam(const QString& name) {
   const Json before = doc_->toJson();
   const Json after = removeGraphParameter(before, name.toStdString());
-  undo_->push(new ReplaceDocumentCommand(doc_, before, after, tr("Remove graph parameter %1").arg(name)));
+  undo_->push(
+      new ReplaceDocumentCommand(doc_, before, after, tr("Remove graph parameter %1").arg(name)));
 }
 
 }  // namespace skygraph::app

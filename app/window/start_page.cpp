@@ -45,10 +45,12 @@ struct GraphInfo {
 GraphInfo readInfo(const QString& path) {
   Json value;
   std::string text;
-  if (!GraphDocument::readFile(path, value, text).isEmpty()) return {QFileInfo(path).fileName(), {}};
+  if (!GraphDocument::readFile(path, value, text).isEmpty())
+    return {QFileInfo(path).fileName(), {}};
   auto field = [&](const char* key) {
-    return value.contains(key) && value[key].is_string() ? QString::fromStdString(value[key].get<std::string>())
-                                                         : QString();
+    return value.contains(key) && value[key].is_string()
+               ? QString::fromStdString(value[key].get<std::string>())
+               : QString();
   };
   const QString name = field("name");
   return {name.isEmpty() ? QFileInfo(path).fileName() : name, field("description")};
@@ -69,9 +71,10 @@ StartPage::StartPage(const NodeRegistry& registry, const QString& graphs_dir, QW
   auto* v = new QVBoxLayout(body);
   v->setSpacing(10);
 
-  auto* title = new QLabel(tr("<h2>SkyGraph</h2><p>Draw a learning system as a graph of modules, run it, "
-                              "and watch the robot learn. Open a shipped graph below (the tutorial first), "
-                              "or start from an empty canvas.</p>"));
+  auto* title =
+      new QLabel(tr("<h2>SkyGraph</h2><p>Draw a learning system as a graph of modules, run it, "
+                    "and watch the robot learn. Open a shipped graph below (the tutorial first), "
+                    "or start from an empty canvas.</p>"));
   title->setWordWrap(true);
   v->addWidget(title);
   auto* buttons = new QHBoxLayout;
@@ -90,10 +93,12 @@ StartPage::StartPage(const NodeRegistry& registry, const QString& graphs_dir, QW
   v->addWidget(recent_label_);
   recent_ = new QListWidget;
   recent_->setObjectName("recentFiles");
-  connect(recent_, &QListWidget::itemActivated, this,
-          [this](QListWidgetItem* item) { Q_EMIT openRequested(item->data(Qt::UserRole).toString()); });
-  connect(recent_, &QListWidget::itemClicked, this,
-          [this](QListWidgetItem* item) { Q_EMIT openRequested(item->data(Qt::UserRole).toString()); });
+  connect(recent_, &QListWidget::itemActivated, this, [this](QListWidgetItem* item) {
+    Q_EMIT openRequested(item->data(Qt::UserRole).toString());
+  });
+  connect(recent_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
+    Q_EMIT openRequested(item->data(Qt::UserRole).toString());
+  });
   v->addWidget(recent_);
 
   // Each task once, in the order above; a graph in a subfolder listed on its own goes there.
@@ -141,8 +146,9 @@ void StartPage::addTask(QVBoxLayout* into, const QString& title, const QStringLi
   const int per_row = 4;
   const int rows = (static_cast<int>(files.size()) + per_row - 1) / per_row;
   list->setMinimumHeight(std::min(rows, 3) * list->gridSize().height() + 8);
-  connect(list, &QListWidget::itemClicked, this,
-          [this](QListWidgetItem* item) { Q_EMIT openRequested(item->data(Qt::UserRole).toString()); });
+  connect(list, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
+    Q_EMIT openRequested(item->data(Qt::UserRole).toString());
+  });
   into->addWidget(list);
   lists_.push_back(list);
 }
@@ -150,7 +156,8 @@ void StartPage::addTask(QVBoxLayout* into, const QString& title, const QStringLi
 void StartPage::setRecentFiles(const QStringList& files) {
   recent_->clear();
   for (const QString& f : files) {
-    auto* item = new QListWidgetItem(QFileInfo(f).fileName() + "   —   " + QDir::toNativeSeparators(f), recent_);
+    auto* item = new QListWidgetItem(
+        QFileInfo(f).fileName() + "   —   " + QDir::toNativeSeparators(f), recent_);
     item->setData(Qt::UserRole, f);
     item->setToolTip(f);
   }
@@ -161,11 +168,14 @@ void StartPage::setRecentFiles(const QStringList& files) {
   recent_label_->setVisible(!files.isEmpty());
 }
 
-QStringList StartPage::shippedGraphs() const { return shipped_; }
+QStringList StartPage::shippedGraphs() const {
+  return shipped_;
+}
 
 void StartPage::showEvent(QShowEvent* e) {
   QWidget::showEvent(e);
-  if (thumbnails_done_ < shipped_.size()) QTimer::singleShot(0, this, &StartPage::drawNextThumbnails);
+  if (thumbnails_done_ < shipped_.size())
+    QTimer::singleShot(0, this, &StartPage::drawNextThumbnails);
 }
 
 void StartPage::drawNextThumbnails() {
@@ -175,12 +185,14 @@ void StartPage::drawNextThumbnails() {
     for (int i = 0; i < list->count() && budget > 0; ++i) {
       QListWidgetItem* item = list->item(i);
       if (item->data(Qt::UserRole + 1).toBool()) continue;
-      item->setIcon(QIcon(QPixmap::fromImage(thumbnail(registry_, item->data(Qt::UserRole).toString(), kThumb))));
+      item->setIcon(QIcon(
+          QPixmap::fromImage(thumbnail(registry_, item->data(Qt::UserRole).toString(), kThumb))));
       item->setData(Qt::UserRole + 1, true);
       ++thumbnails_done_;
       --budget;
     }
-  if (thumbnails_done_ < shipped_.size() && isVisible()) QTimer::singleShot(0, this, &StartPage::drawNextThumbnails);
+  if (thumbnails_done_ < shipped_.size() && isVisible())
+    QTimer::singleShot(0, this, &StartPage::drawNextThumbnails);
 }
 
 QImage StartPage::thumbnail(const NodeRegistry& registry, const QString& path, const QSize& size) {

@@ -32,8 +32,8 @@ Windows crawl(const std::string& graph, std::uint64_t seed, long episodes) {
   Windows w;
   LoadOptions o;
   o.seed = seed;
-  LoadResult r = loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl" / graph,
-                               test::registry(), o);
+  LoadResult r =
+      loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl" / graph, test::registry(), o);
   EXPECT_TRUE(r.ok()) << formatProblems(r.problems);
   if (!r.ok()) return w;
   r.graph->resetAll();
@@ -44,8 +44,8 @@ Windows crawl(const std::string& graph, std::uint64_t seed, long episodes) {
     if (e >= episodes - 50) w.late += ret / 50.0;
   }
   std::printf("%s seed %llu: mean return %.3f over episodes 0-49, %.3f over %ld-%ld\n",
-              graph.c_str(), static_cast<unsigned long long>(seed), w.early, w.late,
-              episodes - 50, episodes - 1);
+              graph.c_str(), static_cast<unsigned long long>(seed), w.early, w.late, episodes - 50,
+              episodes - 1);
   return w;
 }
 
@@ -56,7 +56,8 @@ TEST(HumanoidLearning, ThreeDofGridDcobReturnRisesOverTheFirst150Episodes) {
   std::vector<Windows> w(seeds);
   std::atomic<int> next{0};
   auto worker = [&] {
-    for (int s; (s = next.fetch_add(1)) < seeds;) w[static_cast<size_t>(s)] = crawl("3dof_grid_dcob.json", s + 1, 150);
+    for (int s; (s = next.fetch_add(1)) < seeds;)
+      w[static_cast<size_t>(s)] = crawl("3dof_grid_dcob.json", s + 1, 150);
   };
   std::vector<std::thread> threads;
   const int n = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, seeds);

@@ -1,13 +1,15 @@
 // The Inspector as a user drives it: type into every kind of editor and commit it every way
 // (Enter, Tab, focus loss, spin arrows, the wheel), then undo and redo. The first of these
 // crashed the app: the commit rebuilt the Inspector under the editor still handling its key.
+#include "app/inspector/inspector.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPlainTextEdit>
-#include <QLabel>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTest>
@@ -16,14 +18,13 @@
 #include "app/canvas/graph_scene.h"
 #include "app/canvas/graph_view.h"
 #include "app/canvas/node_item.h"
-#include "app/inspector/inspector.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
 #include "tests/support/app_window.h"
 
 using namespace skygraph;
 // QCOMPARE would look for conversions of a JSON value to every type QTest compares.
-#define QVERIFY_JSON(actual, expected)                                                     \
+#define QVERIFY_JSON(actual, expected)                                                        \
   QVERIFY2((actual) == (expected), qPrintable(QString::fromStdString((actual).dump()) + " " + \
                                               w_->inspector()->errorText()))
 using namespace skygraph::app;
@@ -57,7 +58,9 @@ class InspectorTest : public QObject {
     return e;
   }
   void undo() { QTest::keyClick(w_->view()->viewport(), Qt::Key_Z, Qt::ControlModifier); }
-  void redo() { QTest::keyClick(w_->view()->viewport(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier); }
+  void redo() {
+    QTest::keyClick(w_->view()->viewport(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  }
 
  private slots:
   void initTestCase() {
@@ -122,16 +125,16 @@ class InspectorTest : public QObject {
     QTest::keyClick(s, Qt::Key_Down);
     QVERIFY_JSON(param("maze", "layout"), Json(3));
 
-    QWheelEvent up(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120), Qt::NoButton,
-                   Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent up(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120),
+                   Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(s, &up);
     QVERIFY_JSON(param("maze", "layout"), Json(4));
 
     // Scrolling the Inspector over a field the user did not click changes nothing.
     w_->view()->setFocus();
     QCoreApplication::processEvents();
-    QWheelEvent over(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120), Qt::NoButton,
-                     Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent over(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120),
+                     Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(s, &over);
     QVERIFY_JSON(param("maze", "layout"), Json(4));
 

@@ -51,7 +51,8 @@ class Monkey {
   bool chance(double p) { return std::bernoulli_distribution(p)(rng_); }
   QString randomId() {
     const auto& nodes = w_.document()->nodes();
-    return nodes.empty() ? QString() : nodes[static_cast<size_t>(pick(static_cast<int>(nodes.size())))].id;
+    return nodes.empty() ? QString()
+                         : nodes[static_cast<size_t>(pick(static_cast<int>(nodes.size())))].id;
   }
   void settle() {
     QCoreApplication::processEvents();
@@ -91,7 +92,8 @@ class Monkey {
 
 QString Monkey::addNode() {
   QStringList types;
-  for (const NodeType& t : w_.document()->registry().all()) types << QString::fromStdString(t.info.name);
+  for (const NodeType& t : w_.document()->registry().all())
+    types << QString::fromStdString(t.info.name);
   types << w_.document()->compositeNames();
   const QString type = types[pick(static_cast<int>(types.size()))];
   w_.view()->addNodeAtCenter(type);
@@ -162,7 +164,8 @@ QString Monkey::editParameter() {
   if (!type || type->params.empty()) return "edit (no parameters)";
   selectOnly({id});
   if (w_.inspector()->shownNode() != id) return "edit (not shown: " + id + ")";
-  const ParamSpec& spec = type->params[static_cast<size_t>(pick(static_cast<int>(type->params.size())))];
+  const ParamSpec& spec =
+      type->params[static_cast<size_t>(pick(static_cast<int>(type->params.size())))];
   const QString name = QString::fromStdString(spec.name);
   QWidget* e = w_.inspector()->editor(name);
   if (!e) return "edit (no editor for " + id + "." + name + ")";
@@ -178,8 +181,10 @@ QString Monkey::editParameter() {
     key(c, chance(0.5) ? Qt::Key_Down : Qt::Key_Up);
     return what + " (choice)";
   }
-  static const char* texts[] = {"8", "0", "-1", "3.5", "1e9", "abc", "", "[0.1, 0.2]", "[[1,2],[3,4]]",
-                                "$directions", "$max_time", "$nope", "true", "\"s\"", "999999999999"};
+  static const char* texts[] = {
+      "8",         "0",     "-1",         "3.5",           "1e9",
+      "abc",       "",      "[0.1, 0.2]", "[[1,2],[3,4]]", "$directions",
+      "$max_time", "$nope", "true",       "\"s\"",         "999999999999"};
   const QString text = texts[pick(static_cast<int>(std::size(texts)))];
   if (auto* s = qobject_cast<QAbstractSpinBox*>(e)) {
     const int how = pick(4);
@@ -188,8 +193,8 @@ QString Monkey::editParameter() {
       return what + " (arrow)";
     }
     if (how == 1) {
-      QWheelEvent wheel(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120), Qt::NoButton,
-                        Qt::NoModifier, Qt::NoScrollPhase, false);
+      QWheelEvent wheel(QPointF(5, 5), s->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120),
+                        Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
       QApplication::sendEvent(s, &wheel);
       return what + " (wheel)";
     }
@@ -282,8 +287,8 @@ QString Monkey::runEpisodes() {
 QString Monkey::step() {
   // Weights: the edits users make most often come most often.
   static const std::vector<std::pair<int, int>> weights = {
-      {0, 10}, {1, 6}, {2, 10}, {3, 5}, {4, 8}, {5, 20}, {6, 3}, {7, 3}, {8, 2},
-      {9, 8}, {10, 6}, {11, 2}, {12, 2}, {13, 3}, {14, 2}, {15, 2}, {16, 1}};
+      {0, 10}, {1, 6},  {2, 10}, {3, 5},  {4, 8},  {5, 20}, {6, 3},  {7, 3}, {8, 2},
+      {9, 8},  {10, 6}, {11, 2}, {12, 2}, {13, 3}, {14, 2}, {15, 2}, {16, 1}};
   int total = 0;
   for (auto [a, wgt] : weights) total += wgt;
   int r = pick(total), action = 0;
@@ -296,15 +301,33 @@ QString Monkey::step() {
   }
   QString what;
   switch (action) {
-    case 0: what = addNode(); break;
-    case 1: what = deleteNodes(); break;
-    case 2: what = linkPorts(); break;
-    case 3: what = unlink(); break;
-    case 4: what = moveNode(); break;
-    case 5: what = editParameter(); break;
-    case 6: what = group(); break;
-    case 7: what = ungroup(); break;
-    case 8: what = compositeRoundTrip(); break;
+    case 0:
+      what = addNode();
+      break;
+    case 1:
+      what = deleteNodes();
+      break;
+    case 2:
+      what = linkPorts();
+      break;
+    case 3:
+      what = unlink();
+      break;
+    case 4:
+      what = moveNode();
+      break;
+    case 5:
+      what = editParameter();
+      break;
+    case 6:
+      what = group();
+      break;
+    case 7:
+      what = ungroup();
+      break;
+    case 8:
+      what = compositeRoundTrip();
+      break;
     case 9:
       w_.view()->setFocus();
       key(canvas(), Qt::Key_Z, Qt::ControlModifier);
@@ -315,8 +338,12 @@ QString Monkey::step() {
       key(canvas(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
       what = "redo";
       break;
-    case 11: what = openGraph(); break;
-    case 12: what = runEpisodes(); break;
+    case 11:
+      what = openGraph();
+      break;
+    case 12:
+      what = runEpisodes();
+      break;
     case 13:
       w_.view()->setFocus();
       key(canvas(), Qt::Key_A, Qt::ControlModifier);
@@ -371,7 +398,8 @@ QString Monkey::check() const {
   if (link_items != static_cast<int>(doc->links().size()))
     return QString("%1 link items for %2 links").arg(link_items).arg(doc->links().size());
   const QString shown = w_.inspector()->shownNode();
-  if (!shown.isEmpty() && !doc->node(shown)) return "the inspector shows node '" + shown + "', which is gone";
+  if (!shown.isEmpty() && !doc->node(shown))
+    return "the inspector shows node '" + shown + "', which is gone";
   // What would be saved reads back as the same graph.
   GraphDocument copy(doc->registry());
   const Json saved = doc->toJson();
@@ -445,8 +473,8 @@ int main(int argc, char** argv) {
   for (long k = 0; k < steps; ++k) {
     const QString what = monkey.step();
     if (const QString wrong = monkey.check(); !wrong.isEmpty()) {
-      std::fprintf(stderr, "app_monkey: seed %llu, step %ld, action '%s': %s\n", seed, k, qPrintable(what),
-                   qPrintable(wrong));
+      std::fprintf(stderr, "app_monkey: seed %llu, step %ld, action '%s': %s\n", seed, k,
+                   qPrintable(what), qPrintable(wrong));
       std::fprintf(stderr, "replay: app_monkey --seed %llu --steps %ld --verbose\n", seed, k + 1);
       return 1;
     }

@@ -50,17 +50,30 @@ class BadFilesTest : public QObject {
   void wrongShapesAreRefusedWithTheirPlace_data() {
     QTest::addColumn<QByteArray>("text");
     QTest::addColumn<QString>("where");
-    QTest::newRow("numeric id") << QByteArray("{\"skygraph\":1,\"nodes\":[\n{\"id\":5,\"type\":\"EpisodeLoop\"}]}") << ":2:";
-    QTest::newRow("type a list") << QByteArray("{\"skygraph\":1,\"nodes\":[\n{\"id\":\"a\",\"type\":[1]}]}") << ":2:";
+    QTest::newRow("numeric id")
+        << QByteArray("{\"skygraph\":1,\"nodes\":[\n{\"id\":5,\"type\":\"EpisodeLoop\"}]}")
+        << ":2:";
+    QTest::newRow("type a list")
+        << QByteArray("{\"skygraph\":1,\"nodes\":[\n{\"id\":\"a\",\"type\":[1]}]}") << ":2:";
     QTest::newRow("numeric name") << QByteArray("{\"skygraph\":1,\n\"name\":3}") << ":2:";
-    QTest::newRow("list description") << QByteArray("{\"skygraph\":1,\n\"description\":[]}") << ":2:";
+    QTest::newRow("list description")
+        << QByteArray("{\"skygraph\":1,\n\"description\":[]}") << ":2:";
     QTest::newRow("nodes a string") << QByteArray("{\"skygraph\":1,\n\"nodes\":\"oops\"}") << ":2:";
     QTest::newRow("a node a list") << QByteArray("{\"skygraph\":1,\"nodes\":[\n[1,2]]}") << ":2:";
-    QTest::newRow("params a list") << QByteArray("{\"skygraph\":1,\"nodes\":[{\"id\":\"a\",\"type\":\"EpisodeLoop\",\n\"params\":[1,2]}]}") << ":2:";
-    QTest::newRow("numeric help") << QByteArray("{\"skygraph\":1,\"params\":{\"n\":{\"value\":1,\n\"help\":7}}}") << ":2:";
-    QTest::newRow("composite description") << QByteArray("{\"skygraph\":1,\"composites\":{\"C\":{\n\"description\":1}}}") << ":2:";
-    QTest::newRow("inner numeric id") << QByteArray("{\"skygraph\":1,\"composites\":{\"C\":{\"nodes\":[\n{\"id\":1,\"type\":\"X\"}]}}}") << ":2:";
-    QTest::newRow("exported port [5]") << QByteArray("{\"skygraph\":1,\"composites\":{\"C\":{\"ports\":{\n\"p\":[5]}}}}") << ":2:";
+    QTest::newRow("params a list") << QByteArray(
+                                          "{\"skygraph\":1,\"nodes\":[{\"id\":\"a\",\"type\":"
+                                          "\"EpisodeLoop\",\n\"params\":[1,2]}]}")
+                                   << ":2:";
+    QTest::newRow("numeric help")
+        << QByteArray("{\"skygraph\":1,\"params\":{\"n\":{\"value\":1,\n\"help\":7}}}") << ":2:";
+    QTest::newRow("composite description")
+        << QByteArray("{\"skygraph\":1,\"composites\":{\"C\":{\n\"description\":1}}}") << ":2:";
+    QTest::newRow("inner numeric id")
+        << QByteArray(
+               "{\"skygraph\":1,\"composites\":{\"C\":{\"nodes\":[\n{\"id\":1,\"type\":\"X\"}]}}}")
+        << ":2:";
+    QTest::newRow("exported port [5]")
+        << QByteArray("{\"skygraph\":1,\"composites\":{\"C\":{\"ports\":{\n\"p\":[5]}}}}") << ":2:";
     QTest::newRow("a list") << QByteArray("[1, 2]") << ":1:";
   }
   void wrongShapesAreRefusedWithTheirPlace() {
@@ -93,11 +106,14 @@ class BadFilesTest : public QObject {
   }
 
   void tenThousandNodesOpen() {
-    Json doc = {{"skygraph", 1}, {"name", "big"}, {"nodes", Json::array()}, {"links", Json::array()}};
+    Json doc = {
+        {"skygraph", 1}, {"name", "big"}, {"nodes", Json::array()}, {"links", Json::array()}};
     doc["nodes"].push_back({{"id", "loop"}, {"type", "EpisodeLoop"}});
-    for (int i = 1; i < 10000; ++i) doc["nodes"].push_back({{"id", "r" + std::to_string(i)}, {"type", "Repeater"}});
+    for (int i = 1; i < 10000; ++i)
+      doc["nodes"].push_back({{"id", "r" + std::to_string(i)}, {"type", "Repeater"}});
     for (int i = 1; i + 1 < 10000; ++i)
-      doc["links"].push_back({{"from", "r" + std::to_string(i) + ".step"}, {"to", "r" + std::to_string(i + 1) + ".run"}});
+      doc["links"].push_back({{"from", "r" + std::to_string(i) + ".step"},
+                              {"to", "r" + std::to_string(i + 1) + ".run"}});
     const QString path = write("big.json", QByteArray::fromStdString(doc.dump()));
     QVERIFY(w_->openFile(path));  // how fast: bench_canvas
     QCOMPARE(static_cast<int>(w_->document()->nodes().size()), 10000);

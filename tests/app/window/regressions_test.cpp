@@ -1,4 +1,6 @@
 // Bugs a teacher or a researcher met in the window, each driven as they met it.
+#include <qcustomplot.h>
+
 #include <QAction>
 #include <QDirIterator>
 #include <QFile>
@@ -13,7 +15,6 @@
 #include <QTest>
 #include <QTimer>
 #include <QUndoStack>
-#include <qcustomplot.h>
 
 #include "app/canvas/graph_scene.h"
 #include "app/canvas/graph_view.h"
@@ -100,13 +101,16 @@ class RegressionsTest : public QObject {
     const QString bad = dir.filePath("bad.json");
     QFile f(bad);
     QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("{\n  \"skygraph\": 1,\n  \"nodes\": [\n    {\"id\": \"loop\", \"type\": \"EpisodeLoop\"},\n"
-            "    {\"id\": \"x\", \"type\": \"NoSuchType\"}\n  ],\n  \"links\": []\n}\n");
+    f.write(
+        "{\n  \"skygraph\": 1,\n  \"nodes\": [\n    {\"id\": \"loop\", \"type\": "
+        "\"EpisodeLoop\"},\n"
+        "    {\"id\": \"x\", \"type\": \"NoSuchType\"}\n  ],\n  \"links\": []\n}\n");
     f.close();
     QVERIFY(w_->openFile(source("graphs/maze2d/dcob.json")));
     QVERIFY(w_->openFile(bad));
     QStringList texts;
-    for (int i = 0; i < w_->problemsList()->count(); ++i) texts << w_->problemsList()->item(i)->text();
+    for (int i = 0; i < w_->problemsList()->count(); ++i)
+      texts << w_->problemsList()->item(i)->text();
     const QString all = texts.join('\n');
     QVERIFY2(all.contains(bad + ":5:"), qPrintable(all));
     QVERIFY(!all.contains("dcob.json"));
@@ -114,7 +118,8 @@ class RegressionsTest : public QObject {
     w_->document()->clear();
     w_->document()->insertNode({"x", "NoSuchType", Json::object(), {}});
     texts.clear();
-    for (int i = 0; i < w_->problemsList()->count(); ++i) texts << w_->problemsList()->item(i)->text();
+    for (int i = 0; i < w_->problemsList()->count(); ++i)
+      texts << w_->problemsList()->item(i)->text();
     QVERIFY(texts.join('\n').contains("untitled: "));
     QVERIFY(!texts.join('\n').contains("untitled:1"));
   }
@@ -218,7 +223,9 @@ class RegressionsTest : public QObject {
       w_->resize(size);
       QCoreApplication::processEvents();
       QVERIFY2(w_->minimumSizeHint().width() <= 1280 && w_->minimumSizeHint().height() <= 720,
-               qPrintable(QString("minimum %1x%2").arg(w_->minimumSizeHint().width()).arg(w_->minimumSizeHint().height())));
+               qPrintable(QString("minimum %1x%2")
+                              .arg(w_->minimumSizeHint().width())
+                              .arg(w_->minimumSizeHint().height())));
       QCOMPARE(w_->size(), size);
       QVERIFY(w_->statusBar()->geometry().bottom() <= w_->height());
       QVERIFY2(w_->view()->width() >= 300, qPrintable(QString::number(w_->view()->width())));
@@ -233,7 +240,8 @@ class RegressionsTest : public QObject {
     plot.appendEpisode(run, 0, 100, 0.1, -40.909);
     plot.flush();
     QCPRange x = plot.customPlot()->xAxis->range();
-    QVERIFY2(x.lower >= -1 && x.upper >= 9 && x.upper <= 20, qPrintable(QString("%1..%2").arg(x.lower).arg(x.upper)));
+    QVERIFY2(x.lower >= -1 && x.upper >= 9 && x.upper <= 20,
+             qPrintable(QString("%1..%2").arg(x.lower).arg(x.upper)));
     QCPRange y = plot.customPlot()->yAxis->range();
     QVERIFY(y.size() > 0.5);
     QVERIFY(y.contains(-40.909));
@@ -258,15 +266,18 @@ class RegressionsTest : public QObject {
   // "Ready to run" was said of a learner no reward reached; now Problems names the port.
   void readyToRunSaysWhatIsMissing() {
     QVERIFY(w_->openFile(source("graphs/tutorial/maze2d_radial.json")));
-    QCOMPARE(w_->problemsList()->item(0)->text(), QString("No problems: the graph is ready to run."));
+    QCOMPARE(w_->problemsList()->item(0)->text(),
+             QString("No problems: the graph is ready to run."));
     DocLink reward;
     for (const DocLink& l : w_->document()->links())
       if (l.to == "learner.reward") reward = l;
     QVERIFY(!reward.from.isEmpty());
     w_->document()->removeLink(reward);
     QStringList texts;
-    for (int i = 0; i < w_->problemsList()->count(); ++i) texts << w_->problemsList()->item(i)->text();
-    QVERIFY2(texts.join('\n').contains("node 'learner' (QLambda): slot 'reward' is not linked"), qPrintable(texts.join('\n')));
+    for (int i = 0; i < w_->problemsList()->count(); ++i)
+      texts << w_->problemsList()->item(i)->text();
+    QVERIFY2(texts.join('\n').contains("node 'learner' (QLambda): slot 'reward' is not linked"),
+             qPrintable(texts.join('\n')));
     // Every shipped graph is ready as shipped.
     GraphDocument doc(registry_);
     QDirIterator it(source("graphs"), {"*.json"}, QDir::Files, QDirIterator::Subdirectories);
@@ -275,7 +286,8 @@ class RegressionsTest : public QObject {
       if (f.contains("/bfs/")) continue;
       QVERIFY(doc.load(f).isEmpty());
       const Problems p = doc.readiness();
-      QVERIFY2(p.empty(), qPrintable(f + ": " + QString::fromStdString(p.empty() ? "" : p.front().message)));
+      QVERIFY2(p.empty(),
+               qPrintable(f + ": " + QString::fromStdString(p.empty() ? "" : p.front().message)));
     }
   }
 

@@ -4,8 +4,8 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QListWidget>
-#include <QStandardPaths>
 #include <QStackedWidget>
+#include <QStandardPaths>
 #include <QTest>
 #include <QTextBrowser>
 
@@ -62,7 +62,8 @@ class TeachingTest : public QObject {
   }
 
   void aThumbnailShowsTheGraphsNodes() {
-    const QImage img = StartPage::thumbnail(registry_, source("graphs/maze2d/dcob.json"), QSize(200, 120));
+    const QImage img =
+        StartPage::thumbnail(registry_, source("graphs/maze2d/dcob.json"), QSize(200, 120));
     QSet<QRgb> colors;
     for (int y = 0; y < img.height(); ++y)
       for (int x = 0; x < img.width(); ++x) colors.insert(img.pixel(x, y));
@@ -87,7 +88,8 @@ class TeachingTest : public QObject {
     QVERIFY(speed);
     QStringList items;
     for (int i = 0; i < speed->count(); ++i) items << speed->itemText(i);
-    for (const char* s : {"0.1x", "0.25x", "0.5x", "1x (real time)", "2x", "5x", "10x", "As fast as possible"})
+    for (const char* s :
+         {"0.1x", "0.25x", "0.5x", "1x (real time)", "2x", "5x", "10x", "As fast as possible"})
       QVERIFY2(items.contains(s), s);
     speed->setCurrentIndex(items.indexOf("0.25x"));
     QCOMPARE(w_->runner()->speed(), 0.25);
