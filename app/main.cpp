@@ -40,12 +40,16 @@ int main(int argc, char** argv) {
                                 "Save the robot view's last frame (a graph with a robot only).",
                                 "FILE.png");
   QCommandLineOption theme("theme", "light or dark.", "NAME");
-  QCommandLineOption size("window-size", "The window's size in scripted mode (default 1600x1000).", "WxH");
-  QCommandLineOption presentation("presentation", "Start in presentation mode (fonts for a projector).");
-  QCommandLineOption start_page("start-page", "Show the start page (with --screenshot: its picture).");
-  QCommandLineOption auto_layout("auto-layout", "Lay the opened graph out (Arrange > Auto-layout).");
-  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme, size, presentation, start_page,
-                  auto_layout});
+  QCommandLineOption size("window-size", "The window's size in scripted mode (default 1600x1000).",
+                          "WxH");
+  QCommandLineOption presentation("presentation",
+                                  "Start in presentation mode (fonts for a projector).");
+  QCommandLineOption start_page("start-page",
+                                "Show the start page (with --screenshot: its picture).");
+  QCommandLineOption auto_layout("auto-layout",
+                                 "Lay the opened graph out (Arrange > Auto-layout).");
+  cli.addOptions({episodes, seed, shot, shot_plot, shot_maze, shot_robot, theme, size, presentation,
+                  start_page, auto_layout});
   cli.process(app);
 
   const bool scripted = cli.isSet(episodes) || cli.isSet(shot) || cli.isSet(shot_plot) ||

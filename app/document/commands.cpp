@@ -106,8 +106,12 @@ SetInfoCommand::SetInfoCommand(GraphDocument* doc, QString key, QString value)
   setText(QObject::tr("Set the graph's %1").arg(key_));
 }
 
-void SetInfoCommand::redo() { doc_->setInfo(key_, new_); }
-void SetInfoCommand::undo() { doc_->setInfo(key_, old_); }
+void SetInfoCommand::redo() {
+  doc_->setInfo(key_, new_);
+}
+void SetInfoCommand::undo() {
+  doc_->setInfo(key_, old_);
+}
 
 ReplaceDocumentCommand::ReplaceDocumentCommand(GraphDocument* doc, Json before, Json after,
                                                const QString& text)

@@ -2,12 +2,12 @@
 
 #include <QFileInfo>
 
+#include "app/document/graph_shape.h"
+#include "app/document/preserving_json.h"
 #include "engine/core/graph.h"
 #include "engine/core/link_check.h"
 #include "engine/file/graph_file.h"
 #include "engine/run/atomic_file.h"
-#include "app/document/graph_shape.h"
-#include "app/document/preserving_json.h"
 
 namespace skygraph::app {
 
@@ -224,7 +224,11 @@ QString GraphDocument::readFile(const QString& path, Json& value, std::string& t
         .arg(qstr(jerr.message));
   if (const auto bad = checkGraphShape(src.value)) {
     const SourcePos at = src.at(bad->pointer);
-    return at.line > 0 ? QString("%1:%2:%3: %4").arg(path).arg(at.line).arg(at.column).arg(qstr(bad->message))
+    return at.line > 0 ? QString("%1:%2:%3: %4")
+                             .arg(path)
+                             .arg(at.line)
+                             .arg(at.column)
+                             .arg(qstr(bad->message))
                        : QString("%1: %2").arg(path, qstr(bad->message));
   }
   value = std::move(src.value);
@@ -318,7 +322,8 @@ Problems GraphDocument::validate() const {
     return loadGraphText(file_text_, str(path_), dir, registry_).problems;
   const QString label = path_.isEmpty() ? QString("untitled") : path_;
   Problems problems = loadGraphText(toJson().dump(2), str(label), dir, registry_).problems;
-  for (Problem& p : problems) p.pos = {};  // lines of our own serialization mean nothing to the user
+  for (Problem& p : problems)
+    p.pos = {};  // lines of our own serialization mean nothing to the user
   return problems;
 }
 
@@ -337,16 +342,20 @@ Problems GraphDocument::readiness() const {
     // only, to sum the return).
     const PortSpec* reward = t->port("reward");
     const PortSpec* action = t->port("action");
-    if (!reward || reward->kind != PortKind::EventIn || !action || action->kind != PortKind::EventOut)
+    if (!reward || reward->kind != PortKind::EventIn || !action ||
+        action->kind != PortKind::EventOut)
       continue;
     if (!linked(n.id + ".reward", false))
-      out.push_back({file, {}, "not ready: node '" + str(n.id) + "' (" + str(n.type) +
-                                   "): slot 'reward' is not linked, so no reward reaches this learner"});
+      out.push_back({file,
+                     {},
+                     "not ready: node '" + str(n.id) + "' (" + str(n.type) +
+                         "): slot 'reward' is not linked, so no reward reaches this learner"});
     const PortSpec* wire = t->port("continuous_action");
-    if (!linked(n.id + ".action", true) &&
-        !(wire && linked(n.id + ".continuous_action", true)))
-      out.push_back({file, {}, "not ready: node '" + str(n.id) + "' (" + str(n.type) +
-                                   "): signal 'action' is not linked, so its actions reach nothing"});
+    if (!linked(n.id + ".action", true) && !(wire && linked(n.id + ".continuous_action", true)))
+      out.push_back({file,
+                     {},
+                     "not ready: node '" + str(n.id) + "' (" + str(n.type) +
+                         "): signal 'action' is not linked, so its actions reach nothing"});
   }
   return out;
 }

@@ -127,7 +127,6 @@ class GraphDocument : public QObject {
   void rebuildCompositeTypes();
   void invalidateIndex() { index_valid_ = false; }
 
-
   const NodeRegistry& registry_;
   std::vector<DocNode> nodes_;
   std::vector<DocLink> links_;

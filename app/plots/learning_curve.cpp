@@ -52,7 +52,9 @@ class IntegerTicker : public QCPAxisTicker {
   double getTickStep(const QCPRange& range) override {
     return std::max(1.0, std::round(QCPAxisTicker::getTickStep(range)));
   }
-  int getSubTickCount(double step) override { return step >= 5 ? QCPAxisTicker::getSubTickCount(step) : 0; }
+  int getSubTickCount(double step) override {
+    return step >= 5 ? QCPAxisTicker::getSubTickCount(step) : 0;
+  }
 };
 
 }  // namespace
@@ -570,7 +572,8 @@ void LearningCurvePlot::rescale() {
   }
   QCPRange y = plot_->yAxis->range();
   if (y.size() < 1e-9 * std::max(1.0, std::fabs(y.center()))) {
-    const double half = log_y_ ? std::fabs(y.center()) * 0.5 : std::max(1.0, std::fabs(y.center()) * 0.1);
+    const double half =
+        log_y_ ? std::fabs(y.center()) * 0.5 : std::max(1.0, std::fabs(y.center()) * 0.1);
     y = QCPRange(y.center() - half, y.center() + half);
     plot_->yAxis->setRange(y);
   } else {

@@ -1,9 +1,5 @@
 #include "app/robot/robot_view.h"
 
-#include <QMouseEvent>
-#include <QWheelEvent>
-#include <cmath>
-
 #include <QContextMenuEvent>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -12,9 +8,12 @@
 #include <QLabel>
 #include <QMenu>
 #include <QMessageBox>
+#include <QMouseEvent>
 #include <QPainter>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <QWheelEvent>
+#include <cmath>
 
 namespace skygraph::app {
 

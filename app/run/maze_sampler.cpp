@@ -70,7 +70,8 @@ void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
       const int c = static_cast<int>(std::lround(deg / 45.0)) % 8;
       base_.action_labels.push_back(std::abs(deg - 45.0 * std::lround(deg / 45.0)) < 1e-9
                                         ? compass[c]
-                                        : "direction " + std::to_string(k) + " (" + std::to_string(static_cast<int>(deg)) + " deg)");
+                                        : "direction " + std::to_string(k) + " (" +
+                                              std::to_string(static_cast<int>(deg)) + " deg)");
     }
   }
   if (const bf::NGnet* net = network(bf_); net && net->dimension() == 2) {

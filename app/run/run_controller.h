@@ -1,6 +1,7 @@
 // Runs a graph on its own thread for the app: run, pause, step one episode or one action,
-// stop, and the speed (flat out, or simulated time at a multiple of real time). The engine thread and the GUI meet
-// only here: commands go in through a mutex-guarded state, results come out as queued signals.
+// stop, and the speed (flat out, or simulated time at a multiple of real time). The engine thread
+// and the GUI meet only here: commands go in through a mutex-guarded state, results come out as
+// queued signals.
 #pragma once
 
 #include <QObject>

@@ -73,7 +73,8 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   central_->addWidget(start_page_);
   connect(view_, &GraphView::helpRequested, this, &MainWindow::showNodeHelp);
   connect(view_, &GraphView::openCompositeRequested, this, [this](const QString& id) {
-    if (const QString err = openComposite(id); !err.isEmpty()) status_->setText(tr("Cannot open: %1").arg(err));
+    if (const QString err = openComposite(id); !err.isEmpty())
+      status_->setText(tr("Cannot open: %1").arg(err));
   });
   setCentralWidget(central_);
   connect(start_page_, &StartPage::openRequested, this, [this](const QString& f) {
@@ -222,7 +223,8 @@ void MainWindow::buildDocks() {
   connect(robot_dock, &QDockWidget::visibilityChanged, robot_, &RobotView::setSeen);
   // Turned while paused or before a run: the frame of that moment, drawn again.
   connect(robot_, &RobotView::cameraChanged, this, [this] {
-    if (runner_->loaded() && runner_->state() != RunController::State::Running) runner_->sampleSettled();
+    if (runner_->loaded() && runner_->state() != RunController::State::Running)
+      runner_->sampleSettled();
   });
   resizeDocks({findChild<QDockWidget*>("inspector"), maze_dock}, {380, 520}, Qt::Vertical);
   resizeDocks({maze_dock}, {560}, Qt::Horizontal);
@@ -257,7 +259,8 @@ void MainWindow::buildActions() {
     else if (p.endsWith(".csv")) plot_->exportCsv(p);
     else if (!p.isEmpty()) plot_->exportPng(p, 1200, 700);
   });
-  file->addAction(tr("Export canvas image (PNG, SVG)..."), view_, [this] { view_->exportImageWithDialog(); });
+  file->addAction(tr("Export canvas image (PNG, SVG)..."), view_,
+                  [this] { view_->exportImageWithDialog(); });
   file->addAction(tr("Export maze view..."), this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export maze"), "maze.png", tr("PNG (*.png)"));
     if (!p.isEmpty()) maze_->exportPng(p, 900);
@@ -284,7 +287,8 @@ void MainWindow::buildActions() {
   QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
   // The platform's Redo keys, and the two every user types whatever the platform says.
   QList<QKeySequence> redo_keys = QKeySequence::keyBindings(QKeySequence::Redo);
-  for (const QKeySequence& k : {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)})
+  for (const QKeySequence& k :
+       {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)})
     if (!redo_keys.contains(k)) redo_keys << k;
   redo->setShortcuts(redo_keys);
   edit->addAction(undo);
@@ -294,11 +298,13 @@ void MainWindow::buildActions() {
     scene_->copySelection();
     scene_->deleteSelection();
   });
-  QAction* copy = edit->addAction(tr("&Copy"), QKeySequence::Copy, scene_, [this] { scene_->copySelection(); });
+  QAction* copy =
+      edit->addAction(tr("&Copy"), QKeySequence::Copy, scene_, [this] { scene_->copySelection(); });
   edit->addAction(tr("&Paste"), QKeySequence::Paste, scene_, [this] { scene_->paste(); });
   QAction* duplicate = edit->addAction(tr("&Duplicate"), QKeySequence(Qt::CTRL | Qt::Key_D), scene_,
                                        [this] { scene_->duplicateSelection(); });
-  QAction* del = edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_, [this] { scene_->deleteSelection(); });
+  QAction* del = edit->addAction(tr("De&lete"), QKeySequence::Delete, scene_,
+                                 [this] { scene_->deleteSelection(); });
   // What acts on the selection is enabled only while there is one.
   auto sync_selection_actions = [this, cut, copy, duplicate, del] {
     const bool nodes = !scene_->selectedNodeIds().isEmpty();
@@ -367,7 +373,8 @@ void MainWindow::buildActions() {
   for (QAction* a : view_->viewActions())
     if (a->objectName() != "presentationMode") viewm->addAction(a);  // the window's own below
   viewm->addSeparator();
-  QAction* present = viewm->addAction(tr("&Presentation"), this, [this](bool on) { setPresentation(on); });
+  QAction* present =
+      viewm->addAction(tr("&Presentation"), this, [this](bool on) { setPresentation(on); });
   present->setObjectName("presentation");
   present->setCheckable(true);
   present->setShortcut(QKeySequence(Qt::Key_F11));
@@ -419,9 +426,15 @@ void MainWindow::buildActions() {
   speed_ = new QComboBox;
   speed_->setObjectName("speed");
   // Simulated seconds per second; a demo in class slows the robot down to watch it.
-  for (const auto& [label, factor] : std::initializer_list<std::pair<QString, double>>{
-           {tr("As fast as possible"), 0.0}, {tr("0.1x"), 0.1}, {tr("0.25x"), 0.25}, {tr("0.5x"), 0.5},
-           {tr("1x (real time)"), 1.0}, {tr("2x"), 2.0}, {tr("5x"), 5.0}, {tr("10x"), 10.0}})
+  for (const auto& [label, factor] :
+       std::initializer_list<std::pair<QString, double>>{{tr("As fast as possible"), 0.0},
+                                                         {tr("0.1x"), 0.1},
+                                                         {tr("0.25x"), 0.25},
+                                                         {tr("0.5x"), 0.5},
+                                                         {tr("1x (real time)"), 1.0},
+                                                         {tr("2x"), 2.0},
+                                                         {tr("5x"), 5.0},
+                                                         {tr("10x"), 10.0}})
     speed_->addItem(label, factor);
   speed_->setToolTip(tr("Simulated time per second of wall-clock time"));
   bar->addWidget(speed_);
@@ -429,14 +442,15 @@ void MainWindow::buildActions() {
           [this](int i) { runner_->setSpeed(speed_->itemData(i).toDouble()); });
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(tr("&Start page"), this, [this] { showStartPage(); });
-  QAction* node_help = helpm->addAction(tr("Help on the selected &node"), QKeySequence::HelpContents, this, [this] {
-    const QStringList ids = scene_->selectedNodeIds();
-    const DocNode* n = ids.size() == 1 ? doc_->node(ids.front()) : nullptr;
-    if (n)
-      showNodeHelp(n->type);
-    else
-      status_->setText(tr("Select one node, then press F1 for its help."));
-  });
+  QAction* node_help =
+      helpm->addAction(tr("Help on the selected &node"), QKeySequence::HelpContents, this, [this] {
+        const QStringList ids = scene_->selectedNodeIds();
+        const DocNode* n = ids.size() == 1 ? doc_->node(ids.front()) : nullptr;
+        if (n)
+          showNodeHelp(n->type);
+        else
+          status_->setText(tr("Select one node, then press F1 for its help."));
+      });
   node_help->setObjectName("nodeHelp");
   helpm->addAction(tr("&Keyboard shortcuts"), this, [this] { showShortcuts(); });
   onRunState(RunController::State::Idle);
@@ -489,7 +503,9 @@ void MainWindow::refreshProblems() {
   }
   scene_->setProblems(by_node);
   if (problems_->count() == 0) problems_->addItem(tr("No problems: the graph is ready to run."));
-  else if (doc_->nodes().empty()) problems_->insertItem(0, tr("The graph is empty: add nodes from the palette (or press Tab on the canvas), or open a shipped graph."));
+  else if (doc_->nodes().empty())
+    problems_->insertItem(0, tr("The graph is empty: add nodes from the palette (or press Tab on "
+                                "the canvas), or open a shipped graph."));
 }
 
 void MainWindow::addProblem(const QString& text) {
@@ -517,7 +533,8 @@ bool MainWindow::restoreRecovery() {
   std::string text;
   if (!readWholeFile(recoveryPath().toStdString(), text)) return false;
   const Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("graph") || checkGraphShape(j["graph"])) return false;
+  if (j.is_discarded() || !j.is_object() || !j.contains("graph") || checkGraphShape(j["graph"]))
+    return false;
   undo_->clear();
   resetViews();
   doc_->fromJson(j["graph"]);
@@ -536,8 +553,9 @@ bool MainWindow::openFile(const QString& path) {
     status_->setText(tr("Could not open %1").arg(path));
     last_error_ = err;
     if (options_.offer_recovery)
-      QMessageBox::warning(this, tr("Cannot open graph"),
-                           tr("%1 cannot be opened:\n\n%2").arg(QDir::toNativeSeparators(path), err));
+      QMessageBox::warning(
+          this, tr("Cannot open graph"),
+          tr("%1 cannot be opened:\n\n%2").arg(QDir::toNativeSeparators(path), err));
     return false;
   }
   runner_->stop();
@@ -557,12 +575,14 @@ void MainWindow::applyRunSection() {
   const Json doc = doc_->toJson();
   const Json run = doc.contains("run") && doc["run"].is_object() ? doc["run"] : Json::object();
   const Json episodes = run.value("episodes", Json());
-  episodes_->setValue(episodes.is_number_integer() ? static_cast<int>(std::clamp<std::int64_t>(
-                                                         episodes.get<std::int64_t>(), 1, episodes_->maximum()))
-                                                   : 1000);
+  episodes_->setValue(episodes.is_number_integer()
+                          ? static_cast<int>(std::clamp<std::int64_t>(episodes.get<std::int64_t>(),
+                                                                      1, episodes_->maximum()))
+                          : 1000);
   const Json seed = run.value("seed", Json());
   if (seed.is_number_integer())
-    seed_->setValue(static_cast<int>(std::clamp<std::int64_t>(seed.get<std::int64_t>(), 0, seed_->maximum())));
+    seed_->setValue(
+        static_cast<int>(std::clamp<std::int64_t>(seed.get<std::int64_t>(), 0, seed_->maximum())));
 }
 
 void MainWindow::resetViews() {
@@ -587,9 +607,8 @@ void MainWindow::preview() {
 
 QString MainWindow::shippedGraphsDir() {
   const QString here = QCoreApplication::applicationDirPath();
-  for (const QString& candidate :
-       {here + "/../../graphs", here + "/../share/skygraph/graphs", QDir::currentPath() + "/graphs",
-        QString(SKYGRAPH_GRAPHS_DIR)})
+  for (const QString& candidate : {here + "/../../graphs", here + "/../share/skygraph/graphs",
+                                   QDir::currentPath() + "/graphs", QString(SKYGRAPH_GRAPHS_DIR)})
     if (QFileInfo(candidate).isDir()) return QDir(candidate).canonicalPath();
   return QDir::currentPath();
 }
@@ -605,7 +624,8 @@ void MainWindow::newGraph() {
 
 void MainWindow::openDialog() {
   if (!maybeSave()) return;
-  const QString start = doc_->path().isEmpty() ? shippedGraphsDir() : QFileInfo(doc_->path()).absolutePath();
+  const QString start =
+      doc_->path().isEmpty() ? shippedGraphsDir() : QFileInfo(doc_->path()).absolutePath();
   const QString p = QFileDialog::getOpenFileName(this, tr("Open graph"), start,
                                                  tr("SkyGraph graphs (*.json);;All files (*)"));
   if (!p.isEmpty()) openFile(p);
@@ -616,7 +636,9 @@ void MainWindow::showStartPage() {
   central_->setCurrentWidget(start_page_);
 }
 
-bool MainWindow::startPageShown() const { return central_->currentWidget() == start_page_; }
+bool MainWindow::startPageShown() const {
+  return central_->currentWidget() == start_page_;
+}
 
 void MainWindow::showNodeHelp(const QString& type) {
   const NodeType* t = doc_->nodeType(type);
@@ -647,14 +669,16 @@ void MainWindow::showShortcuts() {
   QList<QPair<QString, QString>> rows;
   for (QAction* a : findChildren<QAction*>()) {
     if (a->shortcut().isEmpty() || a->text().isEmpty()) continue;
-    const QPair<QString, QString> row(a->shortcut().toString(QKeySequence::NativeText), a->text().remove('&'));
+    const QPair<QString, QString> row(a->shortcut().toString(QKeySequence::NativeText),
+                                      a->text().remove('&'));
     if (!rows.contains(row)) rows << row;
   }
   rows << QPair<QString, QString>(tr("Tab, double-click"), tr("Quick-add a node on the canvas"))
        << QPair<QString, QString>(tr("Wheel"), tr("Zoom the canvas about the cursor"))
        << QPair<QString, QString>(tr("Middle button, Space+drag"), tr("Pan the canvas"));
   for (const auto& [keys, what] : rows)
-    html += "<tr><td><b>" + keys.toHtmlEscaped() + "</b></td><td>" + what.toHtmlEscaped() + "</td></tr>";
+    html += "<tr><td><b>" + keys.toHtmlEscaped() + "</b></td><td>" + what.toHtmlEscaped() +
+            "</td></tr>";
   html += "</table>";
   help_->setHtml(html);
   auto* dock = findChild<QDockWidget*>("help");
@@ -663,17 +687,18 @@ void MainWindow::showShortcuts() {
 }
 
 void MainWindow::saveAs() {
-  const QString start = doc_->path().isEmpty() ? shippedGraphsDir() + "/untitled.json" : doc_->path();
-  QString p = QFileDialog::getSaveFileName(this, tr("Save graph"), start, tr("SkyGraph graphs (*.json)"));
+  const QString start =
+      doc_->path().isEmpty() ? shippedGraphsDir() + "/untitled.json" : doc_->path();
+  QString p =
+      QFileDialog::getSaveFileName(this, tr("Save graph"), start, tr("SkyGraph graphs (*.json)"));
   if (p.isEmpty()) return;
   saveTo(p);
 }
 
 bool MainWindow::saveTo(const QString& given) {
   // A graph saved without the suffix would be hidden by the Open dialog's filter.
-  const QString path = QFileInfo(given).suffix().compare("json", Qt::CaseInsensitive) == 0
-                           ? given
-                           : given + ".json";
+  const QString path =
+      QFileInfo(given).suffix().compare("json", Qt::CaseInsensitive) == 0 ? given : given + ".json";
   const QString err = doc_->save(path);
   if (!err.isEmpty()) {
     QMessageBox::warning(this, tr("Save failed"), err);
@@ -732,7 +757,8 @@ bool MainWindow::startRun(long episodes, bool paused) {
   // Runs of one graph form one group, so the plot can show their mean and spread. A run reset
   // before it had an episode leaves no curve; each run has a label of its own.
   QString label = tr("seed %1").arg(seed_->value());
-  for (int k = 2; plot_->findRun(label) >= 0; ++k) label = tr("seed %1 (%2)").arg(seed_->value()).arg(k);
+  for (int k = 2; plot_->findRun(label) >= 0; ++k)
+    label = tr("seed %1 (%2)").arg(seed_->value()).arg(k);
   if (plot_run_ >= 0 && plot_->pointCount(plot_run_) == 0)
     plot_->renameRun(plot_run_, label);
   else
@@ -826,21 +852,32 @@ void MainWindow::installSampler() {
   auto robot = std::make_shared<RobotSampler>(robot_->request());
   // Pictures of this graph only: those still queued when another graph opens are dropped.
   const int gen = view_generation_;
-  connect(robot.get(), &RobotSampler::frameReady, robot_, [this, gen](const RobotFrame& frame) {
-    if (gen == view_generation_) robot_->setFrame(frame);
-  }, Qt::QueuedConnection);
+  connect(
+      robot.get(), &RobotSampler::frameReady, robot_,
+      [this, gen](const RobotFrame& frame) {
+        if (gen == view_generation_) robot_->setFrame(frame);
+      },
+      Qt::QueuedConnection);
   connect(robot.get(), &RobotSampler::renderFailed, robot_, &RobotView::showRenderError,
           Qt::QueuedConnection);
   runner_->inspect([this, gen](Graph& g) {
     const bool present = RobotSampler::hasSceneSource(g);
-    QMetaObject::invokeMethod(this, [this, gen, present] {
-      if (gen == view_generation_) onRobotPresence(present);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this,
+        [this, gen, present] {
+          if (gen == view_generation_) onRobotPresence(present);
+        },
+        Qt::QueuedConnection);
   });
-  runner_->setSampler([this, gen, sampler, robot, probes = probes_](Graph& g, EpisodeLoop& loop, bool settled) {
+  runner_->setSampler([this, gen, sampler, robot, probes = probes_](Graph& g, EpisodeLoop& loop,
+                                                                    bool settled) {
     if (auto snap = sampler->sample(g, loop, settled))
-      QMetaObject::invokeMethod(maze_, [this, gen, s = *snap] { if (gen == view_generation_) maze_->setSnapshot(s); },
-                                Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          maze_,
+          [this, gen, s = *snap] {
+            if (gen == view_generation_) maze_->setSnapshot(s);
+          },
+          Qt::QueuedConnection);
     robot->sample(g, loop, settled);
     if (settled) return;
     auto values = probes->sample(g, loop);
@@ -910,8 +947,8 @@ void MainWindow::onEngineEvent(const QString& text) {
   }
   if (type == "warning") {
     addProblem(tr("run warning: module '%1': %2")
-                           .arg(QString::fromStdString(e.value("module", "")),
-                                QString::fromStdString(e.value("message", ""))));
+                   .arg(QString::fromStdString(e.value("module", "")),
+                        QString::fromStdString(e.value("message", ""))));
     return;
   }
   if (type == "note") {
@@ -965,7 +1002,8 @@ void MainWindow::onEpisode(long episode, double ret, long steps, long actions, d
 void MainWindow::onRunState(RunController::State s) {
   run_->setEnabled(s != RunController::State::Running);
   pause_->setEnabled(s == RunController::State::Running);
-  stop_->setEnabled(!preview_ && (s == RunController::State::Running || s == RunController::State::Paused));
+  stop_->setEnabled(!preview_ &&
+                    (s == RunController::State::Running || s == RunController::State::Paused));
   step_episode_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
   step_action_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
   if (s == RunController::State::Finished) status_->setText(tr("Run finished."));
@@ -973,8 +1011,9 @@ void MainWindow::onRunState(RunController::State s) {
 
 void MainWindow::closeEvent(QCloseEvent* e) {
   if (runner_->state() == RunController::State::Running && options_.offer_recovery &&
-      QMessageBox::question(this, tr("A run is going on"),
-                            tr("Quit and stop the run after %1 episodes?").arg(runner_->episodesDone())) !=
+      QMessageBox::question(
+          this, tr("A run is going on"),
+          tr("Quit and stop the run after %1 episodes?").arg(runner_->episodesDone())) !=
           QMessageBox::Yes) {
     e->ignore();
     return;

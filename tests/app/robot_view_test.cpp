@@ -1,5 +1,7 @@
 // The robot view: a graph with a simulated robot draws it (on the engine thread, throttled),
 // the picture reaches the view, exports as PNG; a graph without one says what would appear.
+#include "app/robot/robot_view.h"
+
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -10,12 +12,10 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QToolButton>
-
-#include "app/robot/robot_sampler.h"
-#include "app/maze/maze_view.h"
 #include <QWheelEvent>
 
-#include "app/robot/robot_view.h"
+#include "app/maze/maze_view.h"
+#include "app/robot/robot_sampler.h"
 #include "app/run/vector_state.h"
 #include "app/window/main_window.h"
 #include "engine/file/graph_file.h"
@@ -152,8 +152,8 @@ class RobotViewTest : public QObject {
     QVERIFY(std::abs(v->request()->azimuth.load() - (azimuth - 40.0)) < 1e-9);
     QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != before, 10000);
     const QImage turned = v->frameImage();
-    QWheelEvent in(QPointF(c), canvas->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 240), Qt::NoButton,
-                   Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent in(QPointF(c), canvas->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 240),
+                   Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(canvas, &in);
     QVERIFY(std::abs(v->request()->zoom.load() - 0.81) < 1e-9);
     QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != turned, 10000);

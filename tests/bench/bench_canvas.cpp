@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
   QCoreApplication::processEvents();
   const double huge_ms = t.nsecsElapsed() / 1e6;
 
-  std::printf("window: 10000 nodes opened and fitted in %.0f ms (%s)\n", huge_ms, huge_ok ? "ok" : "refused");
+  std::printf("window: 10000 nodes opened and fitted in %.0f ms (%s)\n", huge_ms,
+              huge_ok ? "ok" : "refused");
   std::printf("canvas: %d nodes, %d links loaded in %.1f ms (%zu problems); repaint at 1920x1080 "
               "%.2f ms\n",
               static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
@@ -144,7 +145,8 @@ int main(int argc, char** argv) {
               "(%.0f%%); longest GUI frame during the run %.1f ms\n",
               episodes, attached, bare, 100 * attached / bare, longest_ms);
   if (!json_file.empty()) {
-    Json out = {{"load_ms", load_ms}, {"open_10000_ms", huge_ms}, {"repaint_ms", repaint_ms}, {"episodes_per_s_app", attached},
+    Json out = {{"load_ms", load_ms},          {"open_10000_ms", huge_ms},
+                {"repaint_ms", repaint_ms},    {"episodes_per_s_app", attached},
                 {"episodes_per_s_bare", bare}, {"longest_frame_ms", longest_ms}};
     std::ofstream(json_file) << out.dump(2) << "\n";
   }
