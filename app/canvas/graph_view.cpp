@@ -151,17 +151,17 @@ QList<QAction*> GraphView::viewActions() const {
   return view_actions_;
 }
 
-double GraphView::presentationScale() const {
-  return scene_->presentationScale();
-}
+double GraphView::presentationScale() const { return presentation_scale_; }
 
 void GraphView::setPresentationScale(double scale) {
-  scene_->setPresentationScale(scale);
+  // The view zooms in rather than the nodes growing where they stand: grown nodes would cover
+  // their neighbours in every tightly laid-out graph.
+  presentation_scale_ = std::clamp(scale, 1.0, 3.0);
   if (presentation_action_) {
     const QSignalBlocker block(presentation_action_);
-    presentation_action_->setChecked(scene_->presentationScale() > 1.0);
+    presentation_action_->setChecked(presentation_scale_ > 1.0);
   }
-  updateMinimap();
+  fitAll();
 }
 
 void GraphView::setMinimapEnabled(bool on) {
@@ -255,10 +255,9 @@ void GraphView::fitAll() {
   qreal z = std::clamp(fit, kMinZoom, 1.0);
   // Presenting, the text must stay readable: rather than shrink it further, show the start of
   // the data flow (the left) and let the audience be walked through the rest.
-  const double scale = scene_->presentationScale();
-  if (scale > 1.0) {
-    const double text_px = NodeItem::kSmallestTextPoints * logicalDpiY() / 72.0 * scale;
-    z = std::max(z, std::min(kMinLabelPixels / text_px, kMaxZoom));
+  if (presentation_scale_ > 1.0) {
+    const double text_px = NodeItem::kSmallestTextPoints * logicalDpiY() / 72.0;
+    z = std::min(std::max(z * presentation_scale_, kMinLabelPixels / text_px), kMaxZoom);
   }
   setTransform(QTransform::fromScale(z, z));
   updateSceneRect();

@@ -77,8 +77,8 @@ class GraphView : public QGraphicsView {
   void openLinkedQuickAdd(const QString& port_label, const QPointF& scene_pos,
                           const QPoint& screen_pos);
   void setMinimapEnabled(bool on);
-  // 1.0 when editing, 1.5 to present: node text and ports grow, and fitAll no longer shrinks
-  // text below kMinLabelPixels (it shows the start of the graph and pans instead).
+  // 1.0 when editing, 1.5 to present: fitAll zooms 1.5 times closer, never so far out that node
+  // text is below kMinLabelPixels, and shows the start of the graph to pan from.
   void setPresentationScale(double scale);
   // Asks for a new id for the one selected node (F2, or the node's context menu).
   void renameSelected();
@@ -128,6 +128,7 @@ class GraphView : public QGraphicsView {
   QAction* minimap_action_ = nullptr;
   QAction* presentation_action_ = nullptr;
   bool minimap_enabled_ = true;
+  double presentation_scale_ = 1.0;
   std::vector<Palette::Composite> composites_;
   bool space_held_ = false;
   bool panning_ = false;

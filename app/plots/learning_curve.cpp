@@ -659,7 +659,8 @@ void LearningCurvePlot::setFontScale(double scale) {
 
 void LearningCurvePlot::changeEvent(QEvent* event) {
   QWidget::changeEvent(event);
-  if (event->type() == QEvent::PaletteChange || event->type() == QEvent::StyleChange) {
+  if (event->type() == QEvent::PaletteChange || event->type() == QEvent::StyleChange ||
+      event->type() == QEvent::FontChange) {
     applyTheme();
     plot_->replot(QCustomPlot::rpQueuedReplot);
   }

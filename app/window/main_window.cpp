@@ -651,16 +651,24 @@ void MainWindow::showNodeHelp(const QString& type) {
 void MainWindow::setPresentation(bool on) {
   if (on == presentation_) return;
   presentation_ = on;
-  // Everything a class reads from the back row grows together: fonts, ports, plot labels.
+  // Everything a class reads from the back row grows together: the fonts of every view (the
+  // plots and the maze take theirs from the application's), and the canvas comes closer.
   const double scale = on ? kPresentationScale : 1.0;
   QFont f = base_font_;
   f.setPointSizeF(base_font_.pointSizeF() * scale);
   QApplication::setFont(f);
-  plot_->setFontScale(scale);
-  probe_plot_->setFont(f);
-  maze_->setFontScale(scale);
+  // What a demo does not need makes room on a 1280x720 projector: the editing docks go, and
+  // come back as they were.
+  for (const char* name : {"palette", "inspector", "problems"}) {
+    auto* dock = findChild<QDockWidget*>(name);
+    if (on) {
+      dock->setProperty("shownBeforePresentation", dock->isVisible());
+      dock->hide();
+    } else if (dock->property("shownBeforePresentation").toBool()) {
+      dock->show();
+    }
+  }
   view_->setPresentationScale(scale);
-  view_->fitAll();
   if (QAction* a = findChild<QAction*>("presentation")) a->setChecked(on);
 }
 
@@ -756,10 +764,14 @@ bool MainWindow::startRun(long episodes, bool paused) {
   }
   // Runs of one graph form one group, so the plot can show their mean and spread. A run reset
   // before it had an episode leaves no curve; each run has a label of its own.
+  const bool reuse = plot_run_ >= 0 && plot_->pointCount(plot_run_) == 0;
+  auto taken = [&](const QString& l) {
+    const int i = plot_->findRun(l);
+    return i >= 0 && !(reuse && i == plot_run_);
+  };
   QString label = tr("seed %1").arg(seed_->value());
-  for (int k = 2; plot_->findRun(label) >= 0; ++k)
-    label = tr("seed %1 (%2)").arg(seed_->value()).arg(k);
-  if (plot_run_ >= 0 && plot_->pointCount(plot_run_) == 0)
+  for (int k = 2; taken(label); ++k) label = tr("seed %1 (%2)").arg(seed_->value()).arg(k);
+  if (reuse)
     plot_->renameRun(plot_run_, label);
   else
     plot_run_ = plot_->addRun(label, doc_->path());

@@ -707,17 +707,21 @@ void CanvasFeaturesTest::darkThemeTextIsReadable() {
 void CanvasFeaturesTest::presentationScaleKeepsLabelsReadableAtFit() {
   addNode("walk", "ChainWalk", {0, 0});
   const QRectF plain = scene_->nodeRect("walk");
+  view_->fitAll();
+  const double plain_zoom = view_->zoom();
   QAction* presenting = view_->viewActions().back();
   QCOMPARE(presenting->objectName(), QString("presentationMode"));
   presenting->trigger();
   QCOMPARE(view_->presentationScale(), 1.5);
-  QVERIFY(std::abs(scene_->nodeRect("walk").height() - plain.height() * 1.5) < 1);
-  QCOMPARE(doc_->node("walk")->pos, QPointF(0, 0));  // the document does not change
+  // Closer, not larger nodes: nothing moves onto its neighbour, and the file does not change.
+  QVERIFY(std::abs(view_->zoom() - 1.5 * plain_zoom) < 1e-6);
+  QCOMPARE(scene_->nodeRect("walk"), plain);
+  QCOMPARE(doc_->node("walk")->pos, QPointF(0, 0));
   const double text_px = NodeItem::kSmallestTextPoints * view_->logicalDpiY() / 72.0;
   for (const QString& g : shippedGraphs()) {
     loadGraph(g);
     view_->fitAll();
-    QVERIFY2(view_->zoom() * text_px * 1.5 >= GraphView::kMinLabelPixels - 1e-6, qPrintable(g));
+    QVERIFY2(view_->zoom() * text_px >= GraphView::kMinLabelPixels - 1e-6, qPrintable(g));
     // The start of the graph is in sight.
     const QRectF visible = view_->mapToScene(view_->viewport()->rect()).boundingRect();
     QVERIFY2(visible.left() <= scene_->itemsBoundingRect().left(), qPrintable(g));

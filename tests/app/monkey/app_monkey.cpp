@@ -426,9 +426,10 @@ QStringList shippedGraphs() {
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  // The offscreen platform says this for every dock it lays out; the report must stay readable.
+  // The offscreen platform says what it cannot do (grab the keyboard, raise a window) at every
+  // dock and popup; the report must stay readable.
   qInstallMessageHandler([](QtMsgType type, const QMessageLogContext&, const QString& msg) {
-    if (msg.contains("propagateSizeHints")) return;
+    if (msg.startsWith("This plugin does not support")) return;
     std::fprintf(stderr, "%s\n", qPrintable(msg));
     if (type == QtFatalMsg) std::abort();
   });
@@ -471,6 +472,7 @@ int main(int argc, char** argv) {
 
   Monkey monkey(w, seed, graphs, cli.isSet(verbose_opt));
   for (long k = 0; k < steps; ++k) {
+    if (k > 0 && k % 500 == 0) std::fprintf(stderr, "app_monkey: seed %llu, %ld steps held\n", seed, k);
     const QString what = monkey.step();
     if (const QString wrong = monkey.check(); !wrong.isEmpty()) {
       std::fprintf(stderr, "app_monkey: seed %llu, step %ld, action '%s': %s\n", seed, k,
