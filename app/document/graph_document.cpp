@@ -211,7 +211,8 @@ void GraphDocument::clear() {
   fromJson(Json{{"skygraph", kGraphFormatVersion}, {"name", "untitled"}});
 }
 
-QString GraphDocument::readFile(const QString& path, Json& value, std::string& text) {
+QString GraphDocument::readFile(const QString& path, const NodeRegistry& registry, Json& value,
+                                std::string& text) {
   const std::string err = readGraphSource(str(path), JsonLimits{}, text);
   if (!err.empty()) return qstr(err);
   JsonSource src;
@@ -223,7 +224,15 @@ QString GraphDocument::readFile(const QString& path, Json& value, std::string& t
         .arg(jerr.pos.column)
         .arg(qstr(jerr.message));
   if (const auto bad = checkGraphShape(src.value)) {
+    // Refused in the engine loader's words for that place, which `skygraph-run validate` prints
+    // for the same file; in the shape check's own where the loader has none (a help text that is
+    // a number).
     const SourcePos at = src.at(bad->pointer);
+    const std::string dir = QFileInfo(path).absolutePath().toStdString();
+    Problems same_place;
+    for (const Problem& p : loadGraphText(text, str(path), dir, registry).problems)
+      if (at.line > 0 && p.pos.line == at.line) same_place.push_back(p);
+    if (!same_place.empty()) return qstr(formatProblems(same_place)).trimmed();
     return at.line > 0 ? QString("%1:%2:%3: %4")
                              .arg(path)
                              .arg(at.line)
@@ -246,7 +255,7 @@ void GraphDocument::adopt(const QString& path, const Json& value, std::string te
 QString GraphDocument::load(const QString& path) {
   Json value;
   std::string text;
-  if (QString err = readFile(path, value, text); !err.isEmpty()) return err;
+  if (QString err = readFile(path, registry_, value, text); !err.isEmpty()) return err;
   adopt(path, value, std::move(text));
   return {};
 }

@@ -53,7 +53,9 @@ class GraphDocument : public QObject {
   // formatting of what did not change, and marks the document clean.
   QString load(const QString& path);
   // The two halves of load(): reading and parsing, which changes nothing, and taking the result.
-  static QString readFile(const QString& path, Json& value, std::string& text);
+  // A file of the wrong shape is refused with the engine loader's problems for it.
+  static QString readFile(const QString& path, const NodeRegistry& registry, Json& value,
+                          std::string& text);
   void adopt(const QString& path, const Json& value, std::string text);
   QString save(const QString& path);
   const QString& path() const { return path_; }

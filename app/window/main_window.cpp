@@ -547,7 +547,7 @@ bool MainWindow::restoreRecovery() {
 bool MainWindow::openFile(const QString& path) {
   Json value;
   std::string text;
-  const QString err = GraphDocument::readFile(path, value, text);
+  const QString err = GraphDocument::readFile(path, registry_, value, text);
   if (!err.isEmpty()) {
     // Refused whole: the graph, title and problems on screen stay those of the open graph.
     status_->setText(tr("Could not open %1").arg(path));

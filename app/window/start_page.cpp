@@ -42,10 +42,10 @@ struct GraphInfo {
   QString description;
 };
 
-GraphInfo readInfo(const QString& path) {
+GraphInfo readInfo(const NodeRegistry& registry, const QString& path) {
   Json value;
   std::string text;
-  if (!GraphDocument::readFile(path, value, text).isEmpty())
+  if (!GraphDocument::readFile(path, registry, value, text).isEmpty())
     return {QFileInfo(path).fileName(), {}};
   auto field = [&](const char* key) {
     return value.contains(key) && value[key].is_string()
@@ -134,7 +134,7 @@ void StartPage::addTask(QVBoxLayout* into, const QString& title, const QStringLi
   QPixmap blank(kThumb);
   blank.fill(palette().color(QPalette::Base));
   for (const QString& f : files) {
-    const GraphInfo info = readInfo(f);
+    const GraphInfo info = readInfo(registry_, f);
     auto* item = new QListWidgetItem(QIcon(blank), info.name, list);
     item->setData(Qt::UserRole, f);
     item->setToolTip("<p><b>" + info.name.toHtmlEscaped() + "</b> — " +
@@ -142,15 +142,26 @@ void StartPage::addTask(QVBoxLayout* into, const QString& title, const QStringLi
                      info.description.toHtmlEscaped() + "</p>");
     shipped_ << f;
   }
-  // Tall enough for every card: the page scrolls, not each task.
-  const int per_row = 4;
-  const int rows = (static_cast<int>(files.size()) + per_row - 1) / per_row;
-  list->setMinimumHeight(std::min(rows, 3) * list->gridSize().height() + 8);
   connect(list, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
     Q_EMIT openRequested(item->data(Qt::UserRole).toString());
   });
   into->addWidget(list);
   lists_.push_back(list);
+}
+
+void StartPage::fitListHeights() {
+  // Tall enough for every card at the page's width: the page scrolls, not each task.
+  for (QListWidget* list : lists_) {
+    const int width = std::max(1, list->viewport()->width());
+    const int per_row = std::max(1, width / list->gridSize().width());
+    const int rows = (list->count() + per_row - 1) / per_row;
+    list->setFixedHeight(rows * list->gridSize().height() + 2 * list->frameWidth() + 6);
+  }
+}
+
+void StartPage::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  fitListHeights();
 }
 
 void StartPage::setRecentFiles(const QStringList& files) {
@@ -174,6 +185,7 @@ QStringList StartPage::shippedGraphs() const {
 
 void StartPage::showEvent(QShowEvent* e) {
   QWidget::showEvent(e);
+  fitListHeights();
   if (thumbnails_done_ < shipped_.size())
     QTimer::singleShot(0, this, &StartPage::drawNextThumbnails);
 }

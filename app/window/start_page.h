@@ -37,6 +37,7 @@ class StartPage : public QWidget {
 
  protected:
   void showEvent(QShowEvent* e) override;
+  void resizeEvent(QResizeEvent* e) override;
 
  private:
   struct Task {
@@ -45,6 +46,7 @@ class StartPage : public QWidget {
   };
   void addTask(QVBoxLayout* into, const QString& title, const QStringList& files);
   void drawNextThumbnails();
+  void fitListHeights();
 
   const NodeRegistry& registry_;
   QString graphs_dir_;

@@ -616,7 +616,9 @@ class Loader {
         continue;
       }
       std::vector<PortBase*> ports;
-      bool broken = false;
+      // No usable target ([5], []) is broken too: there is no inner port to take the type from.
+      bool broken = targets.empty();
+      if (broken && target.empty()) problemAt(df, tp, "exported port '" + name + "' names no port");
       for (const auto& [label, lp] : targets) {
         auto resolved = resolvePort(df, lp, label, inner_scope);
         broken = broken || resolved.empty();

@@ -116,6 +116,8 @@ const BadCase kCases[] = {
      "node 'learner' (TabularQ): in-port 'state' (int) is not linked"},
     // Composites and libraries.
     {"composite_self_direct.json", 7, 33, "composite 'Loopy' includes itself (Loopy -> Loopy)"},
+    // An exported port with no usable target crashed the loader (it took the type of none).
+    {"composite_port_no_target.json", 4, 83, "an exported port must be \"node.port\""},
     {"composite_self_indirect.json", 8, 37, "composite 'A' includes itself (A -> B -> A)"},
     {"composite_unknown_param.json", 15, 49,
      "node 'agent' (composite Agent) has no parameter 'alpah' (did you mean 'alpha'?)"},
