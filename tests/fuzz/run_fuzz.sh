@@ -3,10 +3,12 @@
 # the bad-input files for the loader, the checkpoints in seeds/ for the checkpoint reader. First
 # every file in regressions/ (inputs that once crashed) must pass. A crash found is written to
 # regressions/ and fails the script; commit it with the fix.
-#   tests/fuzz/run_fuzz.sh [SECONDS]      (build: see SKYGRAPH_FUZZ in CMakeLists.txt)
+#   [FUZZ_SEED=S] tests/fuzz/run_fuzz.sh [SECONDS]      (build: see SKYGRAPH_FUZZ in CMakeLists.txt)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
+# A fixed seed by default, so that a CI run can be replayed; FUZZ_SEED=0 lets libFuzzer pick.
+seed=${FUZZ_SEED:-1}
 bin=${FUZZ_BUILD:-build-fuzz}/bin
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -17,7 +19,7 @@ run() {
   mkdir -p "$work/$target"
   local old=(tests/fuzz/regressions/"$target"-*)
   if [ -e "${old[0]}" ]; then "$bin/$target" -runs=0 "${old[@]}"; fi
-  "$bin/$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+  "$bin/$target" -seed="$seed" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="tests/fuzz/regressions/$target-" -print_final_stats=1 \
     "$work/$target" "$@"
 }
