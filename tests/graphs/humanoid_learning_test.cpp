@@ -9,12 +9,8 @@
 // the bound below is the mean rise over all five seeds, not any seed's.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "engine/file/graph_file.h"
 #include "engine/run/episode_loop.h"
@@ -32,8 +28,8 @@ Windows crawl(const std::string& graph, std::uint64_t seed, long episodes) {
   Windows w;
   LoadOptions o;
   o.seed = seed;
-  LoadResult r =
-      loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl" / graph, test::registry(), o);
+  LoadResult r = loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl" / graph,
+                               test::registry(), o);
   EXPECT_TRUE(r.ok()) << formatProblems(r.problems);
   if (!r.ok()) return w;
   r.graph->resetAll();
@@ -44,29 +40,18 @@ Windows crawl(const std::string& graph, std::uint64_t seed, long episodes) {
     if (e >= episodes - 50) w.late += ret / 50.0;
   }
   std::printf("%s seed %llu: mean return %.3f over episodes 0-49, %.3f over %ld-%ld\n",
-              graph.c_str(), static_cast<unsigned long long>(seed), w.early, w.late, episodes - 50,
-              episodes - 1);
+              graph.c_str(), static_cast<unsigned long long>(seed), w.early, w.late,
+              episodes - 50, episodes - 1);
   return w;
 }
 
 TEST(HumanoidLearning, ThreeDofGridDcobReturnRisesOverTheFirst150Episodes) {
-  const int seeds = 5;
-  // The seeds side by side, one per core: each robot steps in an ODE world of its own, and a
-  // seed's numbers are the same whichever thread runs it.
-  std::vector<Windows> w(seeds);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int s; (s = next.fetch_add(1)) < seeds;)
-      w[static_cast<size_t>(s)] = crawl("3dof_grid_dcob.json", s + 1, 150);
-  };
-  std::vector<std::thread> threads;
-  const int n = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, seeds);
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
   double early = 0, late = 0;
-  for (const Windows& x : w) {
-    early += x.early / seeds;
-    late += x.late / seeds;
+  const int seeds = 5;
+  for (std::uint64_t s = 1; s <= seeds; ++s) {
+    const Windows w = crawl("3dof_grid_dcob.json", s, 150);
+    early += w.early / seeds;
+    late += w.late / seeds;
   }
   std::printf("mean over seeds 1-%d: %.3f -> %.3f\n", seeds, early, late);
   // At first nearly every episode ends at the -40 cut-off after the robot falls.
