@@ -78,6 +78,10 @@ class GraphScene : public QGraphicsScene {
   // Node fonts and ports are drawn this much larger (presentation mode); positions stay.
   void setPresentationScale(double scale);
   double presentationScale() const { return presentation_scale_; }
+  // Links detour around the nodes in their way only up to this many nodes: routing costs a
+  // scene query per link, and a graph of 10,000 nodes must open in well under two seconds.
+  static constexpr int kMaxRoutedNodes = 2000;
+  bool routesAroundNodes() const { return nodes_.size() <= kMaxRoutedNodes; }
   // A node's card in scene coordinates, without its shadow and selection halo.
   QRectF nodeRect(const QString& id) const;
 

@@ -1,6 +1,9 @@
 #include "app/canvas/link_item.h"
 
+#include "app/canvas/graph_scene.h"
+
 #include <QPainter>
+#include <QStyleOptionGraphicsItem>
 #include <QGraphicsScene>
 #include <QPainterPathStroker>
 #include <algorithm>
@@ -88,6 +91,8 @@ void LinkItem::setFaded(bool faded) {
 std::vector<QRectF> LinkItem::obstaclesOn(const QPainterPath& p) const {
   std::vector<QRectF> hits;
   if (!scene()) return hits;
+  if (auto* graph = qobject_cast<const GraphScene*>(scene()); graph && !graph->routesAroundNodes())
+    return hits;
   std::vector<QPointF> samples;
   for (int i = 1; i < kSamples; ++i) samples.push_back(p.pointAtPercent(double(i) / kSamples));
   for (QGraphicsItem* item : scene()->items(p.boundingRect(), Qt::IntersectsItemBoundingRect)) {
@@ -145,8 +150,10 @@ QPainterPath LinkItem::shape() const {
   return stroker.createStroke(path());
 }
 
-void LinkItem::paint(QPainter* painter, const QStyleOptionGraphicsItem*, QWidget*) {
-  painter->setRenderHint(QPainter::Antialiasing);
+void LinkItem::paint(QPainter* painter, const QStyleOptionGraphicsItem* option, QWidget*) {
+  // Thousands of links far out: hairlines without antialiasing, which paint many times faster.
+  const bool far = option && option->levelOfDetailFromTransform(painter->worldTransform()) < 0.25;
+  painter->setRenderHint(QPainter::Antialiasing, !far);
   if (faded_ && !isSelected()) painter->setOpacity(painter->opacity() * 0.22);
   painter->setBrush(Qt::NoBrush);
   if (isSelected()) {

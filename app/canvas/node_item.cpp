@@ -164,10 +164,18 @@ QPainterPath NodeItem::shape() const {
   return p;
 }
 
-void NodeItem::paint(QPainter* painter, const QStyleOptionGraphicsItem*, QWidget*) {
-  painter->setRenderHint(QPainter::Antialiasing);
+void NodeItem::paint(QPainter* painter, const QStyleOptionGraphicsItem* option, QWidget*) {
   const QRectF box(QPointF(0, 0), size_);
   const QColor band = known_type_ ? categoryColor(category_) : QColor(200, 60, 60);
+  // Zoomed far out (a graph of thousands of nodes at fit) the text is too small to read: a
+  // card in the category's colour says as much and paints in a fraction of the time.
+  if (option && option->levelOfDetailFromTransform(painter->worldTransform()) < 0.25) {
+    painter->setPen(isSelected() ? QPen(QColor(42, 130, 218), 0) : Qt::NoPen);
+    painter->setBrush(band.lighter(130));
+    painter->drawRect(box);
+    return;
+  }
+  painter->setRenderHint(QPainter::Antialiasing);
 
   // A soft shadow lifts the node off the grid.
   painter->setPen(Qt::NoPen);

@@ -1,5 +1,7 @@
 #include "app/canvas/port_item.h"
 
+#include <QStyleOptionGraphicsItem>
+
 #include <QCursor>
 #include <QFontMetricsF>
 #include <QGraphicsSceneHoverEvent>
@@ -112,7 +114,9 @@ QPainterPath PortItem::markPath(qreal r) const {
   return p;
 }
 
-void PortItem::paint(QPainter* painter, const QStyleOptionGraphicsItem*, QWidget*) {
+void PortItem::paint(QPainter* painter, const QStyleOptionGraphicsItem* option, QWidget*) {
+  // Below a readable size the node's card stands for its ports (NodeItem::paint).
+  if (option && option->levelOfDetailFromTransform(painter->worldTransform()) < 0.25) return;
   painter->setRenderHint(QPainter::Antialiasing);
   const QColor c = color();
 

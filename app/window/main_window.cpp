@@ -494,6 +494,7 @@ void MainWindow::refreshProblems() {
   QHash<QString, QStringList> by_node;
   static const QRegularExpression re("node '([^'/]+)");
   Problems all = doc_->validate();
+  loadable_ = all.empty();
   for (Problem& p : doc_->readiness()) all.push_back(std::move(p));
   for (const Problem& p : all) {
     const QString text = QString::fromStdString(p.format());
@@ -601,7 +602,7 @@ void MainWindow::resetViews() {
 void MainWindow::preview() {
   // A graph that can run is loaded paused, so that the maze and the robot show what this graph
   // has before the first episode; one that cannot keeps its problems on view.
-  if (!doc_->validate().empty()) return;
+  if (!loadable_) return;  // as refreshProblems() found it for this graph, just now
   if (startRun(episodes_->value(), /*paused=*/true)) preview_ = true;
 }
 

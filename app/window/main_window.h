@@ -161,6 +161,7 @@ class MainWindow : public QMainWindow {
   QString last_error_;
   // The open graph is loaded paused only to show its maze or robot: Run starts a fresh run.
   bool preview_ = false;
+  bool loadable_ = false;  // the engine's loader takes the document as it is now
   // Bumped when the graph changes: pictures the engine thread sent for the last one are dropped.
   int view_generation_ = 0;
 };

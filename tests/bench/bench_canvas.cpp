@@ -131,12 +131,14 @@ int main(int argc, char** argv) {
   QCoreApplication::processEvents();
   t.restart();
   const bool huge_ok = hw.openFile(huge_file);
+  const double open_ms = t.nsecsElapsed() / 1e6;
   hw.view()->fitAll();
   QCoreApplication::processEvents();
   const double huge_ms = t.nsecsElapsed() / 1e6;
 
-  std::printf("window: 10000 nodes opened and fitted in %.0f ms (%s)\n", huge_ms,
-              huge_ok ? "ok" : "refused");
+  std::printf("window: 10000 nodes opened and fitted in %.0f ms (%s; %.0f ms to open, the rest "
+              "the first paint and deferred work)\n",
+              huge_ms, huge_ok ? "ok" : "refused", open_ms);
   std::printf("canvas: %d nodes, %d links loaded in %.1f ms (%zu problems); repaint at 1920x1080 "
               "%.2f ms\n",
               static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
