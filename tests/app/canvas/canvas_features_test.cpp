@@ -34,16 +34,17 @@
 #include "app/document/commands.h"
 #include "app/document/graph_document.h"
 #include "nodes/register_all.h"
+#include "tests/support/canvas_fixture.h"
 
 namespace skygraph::app {
 
-class CanvasFeaturesTest : public QObject {
+class CanvasFeaturesTest : public test::CanvasFixture {
   Q_OBJECT
 
  private slots:
   void initTestCase();
-  void init();
-  void cleanup();
+  void init() { QVERIFY(openCanvas()); }
+  void cleanup() { closeCanvas(); }
 
   void dragFromThePaletteAddsTheNodeWhereDropped();
   void aLinkLetGoOnEmptyCanvasOffersTheTypesThatTakeIt();
@@ -66,23 +67,12 @@ class CanvasFeaturesTest : public QObject {
   void screenshots();
 
  private:
-  void addNode(const QString& id, const QString& type, QPointF pos);
-  void link(const QString& from, const QString& to);
   void loadGraph(const QString& relative);
-  QPoint viewPos(const QPointF& scene_pos) const { return view_->mapFromScene(scene_pos); }
-  QPoint portPos(const QString& label) const;
-  void drag(const QPoint& from, const QPoint& to);
-  bool hasLink(const QString& from, const QString& to) const;
   QMenu* openMenuAt(const QPoint& view_pos);
   static QAction* action(QMenu* menu, const QString& name);
   static QStringList shippedGraphs();
   static QString shotDir();
 
-  NodeRegistry registry_;
-  std::unique_ptr<GraphDocument> doc_;
-  std::unique_ptr<QUndoStack> undo_;
-  std::unique_ptr<GraphScene> scene_;
-  std::unique_ptr<GraphView> view_;
 };
 
 namespace {
@@ -129,31 +119,6 @@ QString CanvasFeaturesTest::shotDir() {
   return "/tmp/canvas_shots";
 }
 
-void CanvasFeaturesTest::init() {
-  doc_ = std::make_unique<GraphDocument>(registry_);
-  undo_ = std::make_unique<QUndoStack>();
-  scene_ = std::make_unique<GraphScene>(doc_.get(), undo_.get());
-  view_ = std::make_unique<GraphView>(scene_.get());
-  view_->resize(1000, 700);
-  view_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(view_.get()));
-}
-
-void CanvasFeaturesTest::cleanup() {
-  view_.reset();
-  scene_.reset();
-  undo_.reset();
-  doc_.reset();
-}
-
-void CanvasFeaturesTest::addNode(const QString& id, const QString& type, QPointF pos) {
-  undo_->push(new AddItemsCommand(doc_.get(), {DocNode{id, type, Json::object(), pos}}, {}, "add"));
-}
-
-void CanvasFeaturesTest::link(const QString& from, const QString& to) {
-  undo_->push(new AddLinkCommand(doc_.get(), DocLink{from, to}));
-}
-
 void CanvasFeaturesTest::loadGraph(const QString& relative) {
   const QString error = doc_->load(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/") + relative);
   QVERIFY2(error.isEmpty(), qPrintable(error));
@@ -167,25 +132,6 @@ QStringList CanvasFeaturesTest::shippedGraphs() {
   while (it.hasNext()) out << it.next().mid(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/").size());
   out.sort();
   return out;
-}
-
-QPoint CanvasFeaturesTest::portPos(const QString& label) const {
-  PortItem* p = scene_->portItem(label);
-  if (!p) qFatal("no port item %s", qPrintable(label));
-  return viewPos(p->anchor());
-}
-
-void CanvasFeaturesTest::drag(const QPoint& from, const QPoint& to) {
-  QWidget* vp = view_->viewport();
-  QTest::mousePress(vp, Qt::LeftButton, {}, from);
-  QTest::mouseMove(vp, (from + to) / 2);
-  QTest::mouseMove(vp, to);
-  QTest::mouseRelease(vp, Qt::LeftButton, {}, to);
-}
-
-bool CanvasFeaturesTest::hasLink(const QString& from, const QString& to) const {
-  const DocLink l{from, to};
-  return std::find(doc_->links().begin(), doc_->links().end(), l) != doc_->links().end();
 }
 
 QMenu* CanvasFeaturesTest::openMenuAt(const QPoint& view_pos) {

@@ -20,16 +20,17 @@
 #include "app/document/commands.h"
 #include "app/document/graph_document.h"
 #include "nodes/register_all.h"
+#include "tests/support/canvas_fixture.h"
 
 namespace skygraph::app {
 
-class CanvasTest : public QObject {
+class CanvasTest : public test::CanvasFixture {
   Q_OBJECT
 
  private slots:
   void initTestCase();
-  void init();
-  void cleanup();
+  void init() { QVERIFY(openCanvas()); }
+  void cleanup() { closeCanvas(); }
 
   void addingANodeCreatesItsItemAndUndoRemovesIt();
   void nodeShowsItsTypesPortsAndHelp();
@@ -59,66 +60,12 @@ class CanvasTest : public QObject {
   void renderToPng();
 
  private:
-  void addNode(const QString& id, const QString& type, QPointF pos);
-  void link(const QString& from, const QString& to);
-  QPoint viewPos(const QPointF& scene_pos) const;
-  QPoint portPos(const QString& label) const;
-  void drag(const QPoint& from, const QPoint& to);
   static void doubleClick(QWidget* w, const QPoint& at);
-  bool hasLink(const QString& from, const QString& to) const;
 
-  NodeRegistry registry_;
-  std::unique_ptr<GraphDocument> doc_;
-  std::unique_ptr<QUndoStack> undo_;
-  std::unique_ptr<GraphScene> scene_;
-  std::unique_ptr<GraphView> view_;
 };
 
 void CanvasTest::initTestCase() {
   registerAllNodes(registry_);
-}
-
-void CanvasTest::init() {
-  doc_ = std::make_unique<GraphDocument>(registry_);
-  undo_ = std::make_unique<QUndoStack>();
-  scene_ = std::make_unique<GraphScene>(doc_.get(), undo_.get());
-  view_ = std::make_unique<GraphView>(scene_.get());
-  view_->resize(1000, 700);
-  view_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(view_.get()));
-}
-
-void CanvasTest::cleanup() {
-  view_.reset();
-  scene_.reset();
-  undo_.reset();
-  doc_.reset();
-}
-
-void CanvasTest::addNode(const QString& id, const QString& type, QPointF pos) {
-  undo_->push(new AddItemsCommand(doc_.get(), {DocNode{id, type, Json::object(), pos}}, {}, "add"));
-}
-
-void CanvasTest::link(const QString& from, const QString& to) {
-  undo_->push(new AddLinkCommand(doc_.get(), DocLink{from, to}));
-}
-
-QPoint CanvasTest::viewPos(const QPointF& scene_pos) const {
-  return view_->mapFromScene(scene_pos);
-}
-
-QPoint CanvasTest::portPos(const QString& label) const {
-  PortItem* p = scene_->portItem(label);
-  if (!p) qFatal("no port item %s", qPrintable(label));
-  return viewPos(p->anchor());
-}
-
-void CanvasTest::drag(const QPoint& from, const QPoint& to) {
-  QWidget* vp = view_->viewport();
-  QTest::mousePress(vp, Qt::LeftButton, {}, from);
-  QTest::mouseMove(vp, (from + to) / 2);
-  QTest::mouseMove(vp, to);
-  QTest::mouseRelease(vp, Qt::LeftButton, {}, to);
 }
 
 // As a mouse sends it: QTest::mouseDClick alone sends no press, and item views want one.
@@ -126,11 +73,6 @@ void CanvasTest::doubleClick(QWidget* w, const QPoint& at) {
   QTest::mouseClick(w, Qt::LeftButton, {}, at);
   QTest::mouseDClick(w, Qt::LeftButton, {}, at);
   QTest::mouseRelease(w, Qt::LeftButton, {}, at);
-}
-
-bool CanvasTest::hasLink(const QString& from, const QString& to) const {
-  const DocLink l{from, to};
-  return std::find(doc_->links().begin(), doc_->links().end(), l) != doc_->links().end();
 }
 
 void CanvasTest::addingANodeCreatesItsItemAndUndoRemovesIt() {
