@@ -6,20 +6,11 @@
 
 #include "engine/file/graph_file.h"
 #include "nodes/register_all.h"
+#include "tests/support/graph_texts.h"
 
 namespace {
 
-// A loop and `n` counters, each ticked by the loop's control step.
-std::string wideGraph(int n) {
-  std::string text = "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}";
-  for (int i = 0; i < n; ++i)
-    text += ",\n{\"id\": \"c" + std::to_string(i) + "\", \"type\": \"Counter\"}";
-  text += "], \"links\": [";
-  for (int i = 0; i < n; ++i)
-    text += std::string(i ? ",\n" : "") + "{\"from\": \"loop.control_step\", \"to\": \"c" +
-            std::to_string(i) + ".tick\"}";
-  return text + "]}";
-}
+using skygraph::test::wideGraph;
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 
 #include "engine/file/graph_file.h"
 #include "tests/support/cli.h"
+#include "tests/support/graph_texts.h"
 #include "tests/support/test_registry.h"
 
 namespace skygraph {
@@ -510,17 +511,7 @@ TEST(BadGraphFile, FormatVersionIsComparedAsTheWholeNumber) {
   }
 }
 
-// A loop and `n` counters, each ticked by the loop's control step.
-std::string wideGraph(int n) {
-  std::string text = "{\"skygraph\": 1, \"nodes\": [{\"id\": \"loop\", \"type\": \"EpisodeLoop\"}";
-  for (int i = 0; i < n; ++i)
-    text += ",\n{\"id\": \"c" + std::to_string(i) + "\", \"type\": \"Counter\"}";
-  text += "], \"links\": [";
-  for (int i = 0; i < n; ++i)
-    text += std::string(i ? ",\n" : "") + "{\"from\": \"loop.control_step\", \"to\": \"c" +
-            std::to_string(i) + ".tick\"}";
-  return text + "]}";
-}
+using test::wideGraph;
 
 TEST(BadGraphFile, AHundredThousandNodesLoadAndLinkRight) {
   // Timed in tests/bench/bench_load.cpp; here, that a graph this big is built right.

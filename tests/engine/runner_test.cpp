@@ -13,16 +13,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kChain = test::sourceDir() / "graphs/tutorial/chain_walk.json";
-
-RunOptions chainRun(const fs::path& out, long episodes, std::uint64_t seed = 1) {
-  RunOptions o;
-  o.graph_file = kChain;
-  o.out_dir = out;
-  o.episodes = episodes;
-  o.seed = seed;
-  return o;
-}
+using test::chainRun;
+using test::kChain;
 
 TEST(Runner, WritesTheRunDirectory) {
   const fs::path dir = test::freshDir("runner-dir");

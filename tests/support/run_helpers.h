@@ -12,6 +12,19 @@
 
 namespace skygraph::test {
 
+// The tutorial chain walk, the smallest graph that runs: the run-directory tests use it.
+inline const std::filesystem::path kChain = sourceDir() / "graphs/tutorial/chain_walk.json";
+
+inline RunOptions chainRun(const std::filesystem::path& out, long episodes,
+                           std::uint64_t seed = 1) {
+  RunOptions o;
+  o.graph_file = kChain;
+  o.out_dir = out;
+  o.episodes = episodes;
+  o.seed = seed;
+  return o;
+}
+
 inline std::string readText(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
