@@ -5,6 +5,7 @@
 #include "app/run/vector_state.h"
 #include "engine/core/run_failure.h"
 #include "engine/file/graph_file.h"
+#include "engine/run/runner.h"
 
 namespace skygraph::app {
 
@@ -60,6 +61,11 @@ QString RunController::load(const Json& graph, const QString& label, const QStri
   }
   graph_ = std::move(r.graph);
   loop_ = loop;
+  frozen_ = std::move(r.frozen);
+  label_ = label;
+  name_ = r.name;
+  seed_ = seed;
+  begun_ = false;
   listener_ = std::make_unique<Forwarder>(
       [this](QString text) { deliver([this, text] { Q_EMIT graphEvent(text); }); });
   graph_->addListener(listener_.get());
@@ -119,6 +125,7 @@ void RunController::stop() {
     wake_.notify_all();
   }
   if (thread_.joinable()) thread_.join();
+  recorder_.reset();  // before the graph it listens to
   ++generation_;
   if (graph_ && listener_) graph_->removeListener(listener_.get());
   graph_.reset();
@@ -208,9 +215,15 @@ void RunController::threadMain() {
     {
       std::unique_lock lock(mutex_);
       waitWhilePaused(lock);
-      if (quit_) return;
+      if (quit_) {
+        // Stopped between episodes: the state is whole, so the run can go on from here.
+        lock.unlock();
+        checkpoint(true);
+        return;
+      }
     }
     if (done_.load() >= target_) {
+      checkpoint(true);
       setState(State::Finished);
       std::unique_lock lock(mutex_);
       mode_ = Mode::Pause;
@@ -223,6 +236,10 @@ void RunController::threadMain() {
     episode_wall_start_ = now();
     EpisodeResult r;
     try {
+      if (!begun_) {
+        beginRun();
+        episode_wall_start_ = now();
+      }
       in_episode_ = true;
       r = loop_->runEpisode(done_.load());
       in_episode_ = false;
@@ -232,6 +249,11 @@ void RunController::threadMain() {
                               .arg(done_.load())
                               .arg(QString::fromStdString(f.moduleId()), f.what());
       setState(State::Failed);
+      if (recorder_) {
+        recorder_->appendEvent(Json({{"type", "failure"}, {"module", f.moduleId()},
+                                     {"message", f.what()}, {"episode", done_.load()}}));
+        recorder_->syncEvents();
+      }
       deliver([this, msg] { Q_EMIT failed(msg); });
       std::unique_lock lock(mutex_);
       while (!quit_) wake_.wait(lock);
@@ -240,14 +262,120 @@ void RunController::threadMain() {
     if (r.end_reason == "stopped") return;
     const long ep = done_.fetch_add(1);
     const double wall = now() - run_wall_start_;
+    record(r, wall);
     deliver([this, ep, r, wall] {
       Q_EMIT episodeFinished(ep, r.total_return, r.steps, r.actions, r.sim_time, wall);
     });
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
     if (mode_ == Mode::Episode || mode_ == Mode::Action) mode_ = Mode::Pause;
     updateAttention();
+    if (mode_ == Mode::Pause && done_.load() < target_) {
+      // Paused between episodes: where a class often stops for good, so a checkpoint.
+      lock.unlock();
+      checkpoint(true);
+      lock.lock();
+    }
     if (sampler_ && (mode_ == Mode::Pause || done_.load() >= target_)) sampler_(*graph_, *loop_, true);
   }
+}
+
+void RunController::beginRun() {
+  begun_ = true;
+  run_wall_start_ = now();
+  // As `skygraph-run run` starts (seeded, then reset, with the run directory set), so the app's
+  // run of a graph and seed has the episodes of the headless run of the same graph and seed.
+  if (!record_base_.isEmpty()) {
+    const std::filesystem::path source = label_.toStdString();
+    const std::string stem = label_ == "untitled" ? std::string("untitled") : source.stem().string();
+    std::string error;
+    std::unique_ptr<RunDirectory> dir;
+    for (int attempt = 0; attempt < 8 && !dir; ++attempt) {
+      const std::filesystem::path p = defaultRunDir(record_base_.toStdString(), stem);
+      dir = RunDirectory::forNewRun(p, error);
+      // Another window took the same name in the same second: the next name is free.
+      if (!dir && !std::filesystem::exists(p / "run.lock")) break;
+    }
+    if (dir) {
+      auto rec = std::make_unique<RunRecorder>(std::move(dir));
+      const std::string graph_arg =
+          label_ == "untitled" ? (rec->path() / "graph.json").string() : source.string();
+      const Json run = {{"skygraph_version", skygraphVersion()},
+                        {"graph", label_.toStdString()},
+                        {"name", name_},
+                        {"seed", seed_},
+                        {"episodes", target_},
+                        {"checkpoint_every", 0},
+                        {"keep_checkpoints", 3},
+                        {"sets", Json::object()},
+                        {"arguments", {"run", graph_arg, "--seed", std::to_string(seed_),
+                                       "--episodes", std::to_string(target_), "--out",
+                                       rec->path().string()}},
+                        {"recorded_by", "skygraph (the app)"},
+                        {"host", runHostName()},
+                        {"started", isoTimeNow()}};
+      error = rec->beginNew(frozen_, run);
+      if (error.empty()) {
+        rec->attach(*graph_, seed_);
+        graph_->setRunDirectory(rec->path());
+        recorder_ = std::move(rec);
+      }
+    }
+    if (!error.empty())
+      deliver([this, msg = QString::fromStdString(error)] {
+        Q_EMIT recordingFailed(tr("This run is not recorded: %1").arg(msg));
+      });
+  }
+  graph_->reseed(seed_);
+  try {
+    graph_->resetAll();
+  } catch (const RunFailure& f) {
+    stopRecording(std::string("module '") + f.moduleId() + "': " + f.what());
+    throw;
+  }
+  if (!recorder_) return;
+  recorder_->appendEvent(Json({{"type", "run_start"}, {"seed", seed_}, {"episodes", target_}}));
+  // From the first checkpoint on, `skygraph-run resume` can continue the run.
+  checkpoint(true);
+  if (recorder_)
+    deliver([this, dir = QString::fromStdString(recorder_->path().string())] {
+      Q_EMIT recording(dir);
+    });
+}
+
+void RunController::record(const EpisodeResult& r, double wall) {
+  if (!recorder_) return;
+  if (const std::string e = recorder_->appendEpisode(r, wall); !e.empty()) return stopRecording(e);
+  checkpoint(false);
+}
+
+void RunController::checkpoint(bool force) {
+  if (!recorder_) return;
+  const long done = done_.load();
+  if (force && done == recorder_->lastCheckpoint() && done > 0) return;  // nothing new
+  // Checkpoints cost at most about 5% of the run: one after an episode once twenty times its
+  // cost has passed, and at least a second apart.
+  const double t0 = now();
+  if (!force && t0 - last_checkpoint_wall_ < std::max(1.0, 20 * checkpoint_cost_)) return;
+  if (const std::string e = recorder_->writeCheckpoint(recorder_->checkpoint(done, now() - run_wall_start_));
+      !e.empty())
+    return stopRecording(e);
+  last_checkpoint_wall_ = now();
+  checkpoint_cost_ = last_checkpoint_wall_ - t0;
+}
+
+void RunController::stopRecording(const std::string& why) {
+  if (!recorder_) return;
+  const QString dir = QString::fromStdString(recorder_->path().string());
+  const long last = recorder_->lastCheckpoint();
+  graph_->setRunDirectory({});
+  recorder_.reset();
+  deliver([this, dir, last, msg = QString::fromStdString(why)] {
+    Q_EMIT recordingFailed(tr("Recording stopped: %1. The run goes on unrecorded; %2 keeps "
+                              "every row written, and `skygraph-run resume` continues it from "
+                              "episode %3.")
+                               .arg(msg, dir)
+                               .arg(last));
+  });
 }
 
 }  // namespace skygraph::app

@@ -15,6 +15,7 @@
 
 #include "engine/core/graph.h"
 #include "engine/run/episode_loop.h"
+#include "engine/run/run_recorder.h"
 
 namespace skygraph::app {
 
@@ -31,6 +32,11 @@ class RunController : public QObject {
   // Returns the loader's problems as text, empty on success.
   QString load(const Json& graph, const QString& label, const QString& dir, std::uint64_t seed,
                long episodes);
+  // Where the next loaded run records itself: a run directory like `skygraph-run`'s (same files,
+  // so `skygraph-run resume` continues it and `learning_curves` plots it), made under `base`
+  // when its first episode starts. Empty: runs are not recorded.
+  void setRecordFolder(const QString& base) { record_base_ = base; }
+  const QString& recordFolder() const { return record_base_; }
   void run();
   void pause();
   void stepEpisode();
@@ -69,6 +75,10 @@ class RunController : public QObject {
   void graphEvent(const QString& json);
   void failed(const QString& message);
   void stateChanged(skygraph::app::RunController::State state);
+  // The run records itself in `dir` (emitted once its files are there).
+  void recording(const QString& dir);
+  // Recording stopped (or could not start); the run itself goes on.
+  void recordingFailed(const QString& message);
 
  private:
   enum class Mode { Pause, Run, Episode, Action };
@@ -78,11 +88,27 @@ class RunController : public QObject {
   void waitWhilePaused(std::unique_lock<std::mutex>& lock);
   void updateAttention();  // with mutex_ held
   void serviceSettleRequest();  // engine thread, with mutex_ held
+  // Engine thread. Before the first episode: the run starts from the state `skygraph-run` would
+  // start from (seeded, reset) and, when recording, makes its run directory.
+  void beginRun();
+  // After an episode: its row, and a checkpoint when one is due (or `force`, between episodes).
+  void record(const EpisodeResult& r, double wall);
+  void checkpoint(bool force);
+  void stopRecording(const std::string& why);
 
   const NodeRegistry& registry_;
   std::unique_ptr<Graph> graph_;
   EpisodeLoop* loop_ = nullptr;
   std::unique_ptr<GraphListener> listener_;
+  Json frozen_;          // the graph as loaded, composites expanded: the run's graph.json
+  QString label_;        // the graph's file, or "untitled"
+  std::string name_;     // the graph's name
+  std::uint64_t seed_ = 1;
+  bool begun_ = false;   // beginRun() ran for this load
+  QString record_base_;
+  std::unique_ptr<RunRecorder> recorder_;  // engine thread only while the thread runs
+  double last_checkpoint_wall_ = 0;
+  double checkpoint_cost_ = 0;
   long target_ = 0;
   std::atomic<long> done_{0};
   std::atomic<State> state_{State::Idle};

@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDesktopServices>
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
@@ -24,6 +25,7 @@
 #include <QTextBrowser>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QUrl>
 #include <QVBoxLayout>
 
 #include "app/canvas/find_bar.h"
@@ -39,6 +41,7 @@
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
+#include "app/plots/run_csv.h"
 #include "app/robot/robot_sampler.h"
 #include "app/robot/robot_view.h"
 #include "app/run/maze_sampler.h"
@@ -116,6 +119,15 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
   connect(runner_, &RunController::stateChanged, this, &MainWindow::onRunState);
   connect(runner_, &RunController::graphEvent, this, &MainWindow::onEngineEvent);
   forwardEdits();
+  connect(runner_, &RunController::recording, this, [this](const QString& dir) {
+    last_run_dir_ = dir;
+    open_run_folder_->setEnabled(true);
+    status_->setText(tr("Recording this run in %1").arg(dir));
+  });
+  connect(runner_, &RunController::recordingFailed, this, [this](const QString& msg) {
+    status_->setText(msg);
+    addProblem(tr("run: %1").arg(msg));
+  });
   connect(runner_, &RunController::failed, this, [this](const QString& msg) {
     status_->setText(tr("Run failed: %1").arg(msg));
     addProblem(tr("run: %1").arg(msg));
@@ -409,6 +421,44 @@ void MainWindow::buildActions() {
   stop_->setObjectName("stop");
   reset_->setObjectName("reset");
   for (QAction* a : {run_, pause_, step_episode_, step_action_, stop_, reset_}) bar->addAction(a);
+  runm->addSeparator();
+  // Every run is recorded like `skygraph-run run`: a lesson's run can be resumed or plotted later.
+  record_ = runm->addAction(tr("Re&cord runs"), this, [this](bool on) {
+    QSettings().setValue("run/record", on);
+    applyRecordFolder();
+  });
+  record_->setObjectName("recordRuns");
+  record_->setCheckable(true);
+  record_->setChecked(QSettings().value("run/record", true).toBool());
+  record_->setToolTip(tr("Each run writes a run directory (graph.json, run.json, episodes.csv, "
+                         "events.jsonl, checkpoints/) that skygraph-run resume continues"));
+  QAction* folder = runm->addAction(tr("Run &folder..."), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Folder for run directories"),
+                                                        runFolder());
+    if (d.isEmpty()) return;
+    QSettings().setValue("run/folder", d);
+    applyRecordFolder();
+    status_->setText(tr("Runs are recorded under %1").arg(d));
+  });
+  folder->setObjectName("runFolder");
+  open_run_folder_ = runm->addAction(tr("&Open the last run's folder"), this, [this] {
+    if (!last_run_dir_.isEmpty()) QDesktopServices::openUrl(QUrl::fromLocalFile(last_run_dir_));
+  });
+  open_run_folder_->setObjectName("openRunFolder");
+  open_run_folder_->setEnabled(false);
+  QAction* plot_run = runm->addAction(tr("&Plot a recorded run..."), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Run directory to plot"),
+                                                        runFolder());
+    if (d.isEmpty()) return;
+    if (const QString err = plotRunDirectory(d); !err.isEmpty()) {
+      status_->setText(err);
+      if (options_.offer_recovery) QMessageBox::warning(this, tr("Cannot plot the run"), err);
+    }
+  });
+  plot_run->setObjectName("plotRecordedRun");
+  plot_run->setToolTip(tr("Adds the learning curve of a run directory (from this app or "
+                          "skygraph-run) to the plot"));
+  applyRecordFolder();
   bar->addSeparator();
   bar->addWidget(new QLabel(tr(" Episodes ")));
   episodes_ = new QSpinBox;
@@ -454,6 +504,26 @@ void MainWindow::buildActions() {
   node_help->setObjectName("nodeHelp");
   helpm->addAction(tr("&Keyboard shortcuts"), this, [this] { showShortcuts(); });
   onRunState(RunController::State::Idle);
+}
+
+QString MainWindow::plotRunDirectory(const QString& dir) {
+  std::vector<EpisodeRow> rows;
+  if (const QString err = readEpisodesCsv(dir, rows); !err.isEmpty()) return err;
+  const QString name = QFileInfo(dir).fileName();
+  QString label = name;
+  for (int k = 2; plot_->findRun(label) >= 0; ++k) label = QString("%1 (%2)").arg(name).arg(k);
+  const int run = plot_->addRun(label, dir);
+  for (const EpisodeRow& r : rows) plot_->appendEpisode(run, r.episode, r.steps, r.wall_time, r.ret);
+  status_->setText(tr("Plotted %1 episodes of %2").arg(rows.size()).arg(dir));
+  return {};
+}
+
+QString MainWindow::runFolder() const {
+  return QSettings().value("run/folder", QDir::homePath() + "/skygraph-runs").toString();
+}
+
+void MainWindow::applyRecordFolder() {
+  runner_->setRecordFolder(record_->isChecked() ? runFolder() : QString());
 }
 
 void MainWindow::setTheme(const QString& name) {

@@ -90,6 +90,12 @@ class MainWindow : public QMainWindow {
 
   // Where the crash-recovery copy lives; written on every edit, removed on a clean exit.
   static QString recoveryPath();
+  // The folder runs are recorded under (Run > Run folder), and the last run's own directory.
+  QString runFolder() const;
+  // Adds the learning curve of a run directory's episodes.csv to the plot; an error naming the
+  // file and line, or empty.
+  QString plotRunDirectory(const QString& dir);
+  const QString& lastRunDirectory() const { return last_run_dir_; }
   // Loads the recovery copy left by a session that did not close normally; false if none.
   bool restoreRecovery();
 
@@ -159,6 +165,10 @@ class MainWindow : public QMainWindow {
   QString theme_ = "light";
   bool from_engine_ = false;  // while the document takes in a change the engine made
   QString last_error_;
+  QString last_run_dir_;
+  QAction* record_ = nullptr;
+  QAction* open_run_folder_ = nullptr;
+  void applyRecordFolder();
   // The open graph is loaded paused only to show its maze or robot: Run starts a fresh run.
   bool preview_ = false;
   bool loadable_ = false;  // the engine's loader takes the document as it is now

@@ -23,6 +23,7 @@
 #include "engine/run/checkpoint.h"
 #include "engine/run/episode_loop.h"
 #include "engine/run/run_directory.h"
+#include "engine/run/run_recorder.h"
 
 namespace skygraph {
 
@@ -39,33 +40,6 @@ void onSignal(int) {
   if (g_interrupts.fetch_add(1) >= 1) {
     if (EpisodeLoop* l = g_loop.load()) l->requestStop();
   }
-}
-
-// Text for the run's files. A string that is not UTF-8 (a path or argument from the command
-// line) is written with U+FFFD in its place, where nlohmann would throw and end the run.
-std::string jsonText(const Json& j, int indent = -1) {
-  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
-}
-
-std::string number(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string isoTime() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string hostName() {
-  char buf[256] = {0};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
 }
 
 std::string duration(double s) {
@@ -111,38 +85,17 @@ std::unique_ptr<Graph> graphFromStructure(const Json& s, const NodeRegistry& reg
   return g;
 }
 
-class EventLog final : public GraphListener {
- public:
-  explicit EventLog(AppendLog& out) : out_(out) {}
-  // A failed write is kept in the log; the session stops at the end of the episode.
-  void onGraphEvent(const Json& event) override { out_.append(jsonText(event)); }
-
- private:
-  AppendLog& out_;
-};
-
-std::string checkpointName(long episodes) {
-  std::ostringstream name;
-  name << "episode-" << std::setw(8) << std::setfill('0') << episodes << ".json";
-  return name.str();
-}
-
 struct Session {
   const NodeRegistry& registry;
-  std::unique_ptr<RunDirectory> dir;
   std::unique_ptr<Graph> graph;
+  std::unique_ptr<RunRecorder> rec;  // after `graph`: it leaves the graph's listeners first
   EpisodeLoop* loop = nullptr;
   std::uint64_t seed = 1;
   long target = 0;
   long done = 0;
   long checkpoint_every = 0;
-  long last_checkpoint = 0;  // the episodes_done of the newest checkpoint on disk
-  int keep_checkpoints = 3;
   double wall_offset = 0;  // wall seconds of earlier sessions of this run
   bool progress = false;
-  AppendLog csv;
-  AppendLog events;
-  std::unique_ptr<EventLog> event_log;
 
   explicit Session(const NodeRegistry& r) : registry(r) {}
 
@@ -153,53 +106,13 @@ struct Session {
     return loop != nullptr;
   }
 
-  void attachEventLog() {
-    event_log = std::make_unique<EventLog>(events);
-    graph->addListener(event_log.get());
-  }
+  Json checkpoint(double wall) const { return rec->checkpoint(done, wall); }
 
-  // The first write error of either log, or empty.
-  std::string logError() const { return !csv.error().empty() ? csv.error() : events.error(); }
-
-  Json checkpoint(double wall) {
-    Json modules = Json::object();
-    for (const auto& m : graph->modules()) {
-      Json state = Json::object();
-      m->saveState(state);
-      Json rng = Json::array();
-      for (auto w : m->rng().state()) rng.push_back(w);
-      modules[m->id()] = {{"rng", std::move(rng)}, {"state", std::move(state)}};
-    }
-    return {{"skygraph_checkpoint", 1},
-            {"episodes_done", done},
-            {"seed", seed},
-            {"wall_time", wall},
-            {"csv_bytes", csv.bytes()},
-            {"events_bytes", events.bytes()},
-            {"structure", graph->structure()},
-            {"modules", std::move(modules)}};
-  }
-
-  // `ck` records byte counts of the logs; they are fsynced first so that the checkpoint never
-  // counts a byte that is not on disk.
   bool writeCheckpoint(const Json& ck, std::ostream& err) {
-    for (AppendLog* log : {&csv, &events})
-      if (const std::string e = log->sync(); !e.empty()) {
-        err << "error: " << escapeControl(e) << "\n";
-        return false;
-      }
-    const long episodes = ck.at("episodes_done").get<long>();
-    if (const std::string e =
-            dir->write("checkpoints/" + checkpointName(episodes), sealCheckpoint(ck));
-        !e.empty()) {
-      err << "error: checkpoint: " << escapeControl(e) << "\n";
+    if (const std::string e = rec->writeCheckpoint(ck); !e.empty()) {
+      err << "error: " << escapeControl(e) << "\n";
       return false;
     }
-    last_checkpoint = episodes;
-    // Keep the newest few; older ones only cost disk.
-    const std::vector<std::string> all = dir->checkpoints();
-    for (size_t i = 0; i + static_cast<size_t>(keep_checkpoints) < all.size(); ++i)
-      dir->removeCheckpoint(all[i]);
     return true;
   }
 
@@ -213,14 +126,14 @@ struct Session {
         << " of " << target << "; every row written is intact.";
     std::ostringstream ck_err;
     if (at_start && writeCheckpoint(*at_start, ck_err))
-      err << " Once there is room, continue with: skygraph-run resume " << dir->path().string()
+      err << " Once there is room, continue with: skygraph-run resume " << rec->path().string()
           << "\n";
     else
       err << " No checkpoint was written for it"
           << (ck_err.str().empty() ? std::string()
                                    : " (" + ck_err.str().substr(0, ck_err.str().size() - 1) + ")")
-          << "; once there is room, skygraph-run resume " << dir->path().string()
-          << " continues from the checkpoint of episode " << last_checkpoint << "\n";
+          << "; once there is room, skygraph-run resume " << rec->path().string()
+          << " continues from the checkpoint of episode " << rec->lastCheckpoint() << "\n";
     return kExitRunFailed;
   }
 
@@ -259,15 +172,9 @@ struct Session {
           break;
         }
         if (!std::isfinite(r.total_return))
-          throw RunFailure(loop->id(), "the return is " + number(r.total_return) +
+          throw RunFailure(loop->id(), "the return is " + shortestNumber(r.total_return) +
                                            ": a module sent a reward that is not a finite number");
-        if (const std::string e = logError(); !e.empty())
-          return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
-        if (const std::string e =
-                csv.append(std::to_string(r.episode) + ',' + number(r.total_return) + ',' +
-                           std::to_string(r.steps) + ',' + std::to_string(r.actions) + ',' +
-                           number(r.sim_time) + ',' + number(wall()));
-            !e.empty())
+        if (const std::string e = rec->appendEpisode(r, wall()); !e.empty())
           return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
         ++done;
         last_return = r.total_return;
@@ -289,19 +196,19 @@ struct Session {
     } catch (const RunFailure& f) {
       if (progress) out << "\n";
       const std::string failed = "checkpoints/failed-episode-" + std::to_string(done) + ".json";
-      const std::string fe = dir->write(failed, sealCheckpoint(checkpoint(wall())));
+      const std::string fe = rec->dir().write(failed, sealCheckpoint(checkpoint(wall())));
       err << "error: episode " << done << ": module '" << f.moduleId()
           << "': " << escapeControl(f.what());
       if (fe.empty())
-        err << "\n  the state at the failure is in " << dir->label(failed)
+        err << "\n  the state at the failure is in " << rec->dir().label(failed)
             << "; the last good checkpoint is kept for resume\n";
       else
         err << "\n  the state at the failure could not be saved (" << fe
             << "); the last good checkpoint is kept for resume\n";
       Json ev = {{"type", "failure"}, {"module", f.moduleId()}, {"message", f.what()},
                  {"episode", done}};
-      events.append(jsonText(ev));
-      events.sync();
+      rec->appendEvent(ev);
+      rec->syncEvents();
       return kExitRunFailed;
     }
     if (progress) out << "\n";
@@ -309,7 +216,7 @@ struct Session {
     // neither learned from nor counted.
     const Json final_state = cut ? Json() : checkpoint(wall());
     const Json* to_save = cut ? (kept ? &at_start : nullptr) : &final_state;
-    if (const std::string e = logError(); !e.empty()) return stopOnWriteError(e, to_save, out, err);
+    if (const std::string e = rec->logError(); !e.empty()) return stopOnWriteError(e, to_save, out, err);
     if (to_save && !writeCheckpoint(*to_save, err)) return kExitRunFailed;
     const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
     if (done < target) {
@@ -321,29 +228,17 @@ struct Session {
       else
         err << " (the episode in progress was cut short); resume continues from the checkpoint of "
                "episode "
-            << last_checkpoint << ".";
-      err << " Continue with: skygraph-run resume " << dir->path().string() << "\n";
+            << rec->lastCheckpoint() << ".";
+      err << " Continue with: skygraph-run resume " << rec->path().string() << "\n";
       return kExitInterrupted;
     }
     out << "done: " << done - first << " episodes in " << std::setprecision(3) << elapsed << " s ("
         << std::fixed << std::setprecision(0) << (done - first) / std::max(elapsed, 1e-9)
         << std::defaultfloat << " episodes/s), last return " << std::setprecision(4) << last_return
-        << ", run directory " << dir->path().string() << "\n";
+        << ", run directory " << rec->path().string() << "\n";
     return kExitOk;
   }
 };
-
-fs::path defaultRunDir(const fs::path& graph_file) {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
-  fs::path base = fs::path("runs") / (graph_file.stem().string() + "-" + buf);
-  fs::path p = base;
-  for (int i = 2; fs::exists(p); ++i) p = base.string() + "-" + std::to_string(i);
-  return p;
-}
 
 }  // namespace
 
@@ -382,17 +277,9 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
     err << "error: keep_checkpoints must be at least 1 (0 would delete every checkpoint)\n";
     return kExitBadInput;
   }
-  s.keep_checkpoints = o.keep_checkpoints;
   s.progress = o.progress;
   if (!s.findLoop(err)) return kExitBadInput;
 
-  std::string error;
-  s.dir =
-      RunDirectory::forNewRun(o.out_dir.empty() ? defaultRunDir(o.graph_file) : o.out_dir, error);
-  if (!s.dir) {
-    err << "error: " << escapeControl(error) << "\n";
-    return kExitBadInput;
-  }
   Json sets = Json::object();
   for (const auto& [k, v] : o.sets) sets[k] = v;
   const Json run = {{"skygraph_version", skygraphVersion()},
@@ -401,28 +288,26 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
                     {"seed", s.seed},
                     {"episodes", s.target},
                     {"checkpoint_every", s.checkpoint_every},
-                    {"keep_checkpoints", s.keep_checkpoints},
+                    {"keep_checkpoints", o.keep_checkpoints},
                     {"sets", sets},
                     {"arguments", o.arguments},
-                    {"host", hostName()},
-                    {"started", isoTime()}};
-  for (const auto& [name, text] :
-       {std::pair<const char*, std::string>{"graph.json", jsonText(loaded.frozen, 2)},
-        {"run.json", jsonText(run, 2)}}) {
-    if (const std::string e = s.dir->write(name, text + "\n"); !e.empty()) {
-      err << "error: " << escapeControl(e) << "\n";
-      return kExitRunFailed;
-    }
+                    {"host", runHostName()},
+                    {"started", isoTimeNow()}};
+  std::string error;
+  auto dir = RunDirectory::forNewRun(
+      o.out_dir.empty() ? defaultRunDir("runs", o.graph_file.stem().string()) : o.out_dir, error);
+  if (!dir) {
+    err << "error: " << escapeControl(error) << "\n";
+    return kExitBadInput;
   }
-  for (auto [name, log] :
-       {std::pair<const char*, AppendLog*>{"episodes.csv", &s.csv}, {"events.jsonl", &s.events}})
-    if (const std::string e = s.dir->openLog(name, std::nullopt, *log); !e.empty()) {
-      err << "error: " << escapeControl(e) << "\n";
-      return kExitRunFailed;
-    }
-  s.csv.append("episode,return,steps,actions,sim_time,wall_time");
-  s.attachEventLog();
-  s.graph->setRunDirectory(s.dir->path());
+  s.rec = std::make_unique<RunRecorder>(std::move(dir));
+  if (const std::string e = s.rec->beginNew(loaded.frozen, run); !e.empty()) {
+    err << "error: " << escapeControl(e) << "\n";
+    return kExitRunFailed;
+  }
+  s.rec->setKeepCheckpoints(o.keep_checkpoints);
+  s.rec->attach(*s.graph, s.seed);
+  s.graph->setRunDirectory(s.rec->path());
   try {
     s.graph->resetAll();
   } catch (const RunFailure& f) {
@@ -431,9 +316,8 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
     err << "error: module '" << f.moduleId() << "': " << escapeControl(f.what()) << "\n";
     return kExitBadInput;
   }
-  s.events.append(
-      jsonText(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}})));
-  if (const std::string e = s.logError(); !e.empty()) {
+  s.rec->appendEvent(Json({{"type", "run_start"}, {"seed", s.seed}, {"episodes", s.target}}));
+  if (const std::string e = s.rec->logError(); !e.empty()) {
     err << "error: " << escapeControl(e) << "\n";
     return kExitRunFailed;
   }
@@ -469,14 +353,14 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
               const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
   Session s(registry);
   std::string error;
-  s.dir = RunDirectory::forResume(path, error);
-  if (!s.dir) {
+  s.rec = std::make_unique<RunRecorder>(RunDirectory::forResume(path, error));
+  if (!s.rec->hasDir()) {
     err << "error: " << escapeControl(error) << "\n";
     return kExitBadInput;
   }
-  const std::string run_label = s.dir->label("run.json");
+  const std::string run_label = s.rec->dir().label("run.json");
   std::string text;
-  if (const std::string e = s.dir->read("run.json", kMaxInputFileBytes, text); !e.empty()) {
+  if (const std::string e = s.rec->dir().read("run.json", kMaxInputFileBytes, text); !e.empty()) {
     err << "error: " << run_label << ": " << e << "\n";
     return kExitBadInput;
   }
@@ -499,7 +383,7 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
       err << "error: " << run_label << ": \"" << name << "\" must be a whole number >= " << min
           << (max < kMaxLong ? " and <= " + std::to_string(max) : std::string())
           << (std::string(name) == "keep_checkpoints" ? " (0 would delete every checkpoint)" : "")
-          << ", not " << escapeControl(jsonText(j)) << "\n";
+          << ", not " << escapeControl(runFileText(j)) << "\n";
       return false;
     }
     v = j.get<std::uint64_t>();
@@ -513,24 +397,24 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
 
   // The newest checkpoint that reads back whole, with the right checksum and counts of bytes
   // that are on disk; the ones skipped are reported, on the terminal and in events.jsonl.
-  const auto csv_size = s.dir->fileSize("episodes.csv");
-  const auto events_size = s.dir->fileSize("events.jsonl");
+  const auto csv_size = s.rec->dir().fileSize("episodes.csv");
+  const auto events_size = s.rec->dir().fileSize("events.jsonl");
   for (const auto& [name, size] :
        {std::pair{"episodes.csv", csv_size}, {"events.jsonl", events_size}})
     if (!size) {
-      err << "error: " << s.dir->label(name)
+      err << "error: " << s.rec->dir().label(name)
           << " is missing, or is a symbolic link or not a regular file; resume writes nothing "
              "through it\n";
       return kExitBadInput;
     }
-  const std::vector<std::string> all = s.dir->checkpoints();
+  const std::vector<std::string> all = s.rec->dir().checkpoints();
   std::vector<std::string> skipped;
   Json ck;
   std::string ck_path;
   for (auto it = all.rbegin(); it != all.rend(); ++it) {
-    const std::string label = s.dir->label("checkpoints/" + *it);
+    const std::string label = s.rec->dir().label("checkpoints/" + *it);
     std::string t, why;
-    if (std::string e = s.dir->read("checkpoints/" + *it, std::uintmax_t{1} << 30, t); !e.empty())
+    if (std::string e = s.rec->dir().read("checkpoints/" + *it, std::uintmax_t{1} << 30, t); !e.empty())
       why = e;
     else
       why = openCheckpoint(t, ck);
@@ -565,11 +449,11 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
 
   s.seed = ck.at("seed").get<std::uint64_t>();
   s.done = ck.at("episodes_done").get<long>();
-  s.last_checkpoint = s.done;
+  s.rec->setLastCheckpoint(s.done);
   s.wall_offset = ck.at("wall_time").get<double>();
   s.target = episodes.value_or(static_cast<long>(run_episodes));
   s.checkpoint_every = static_cast<long>(every);
-  s.keep_checkpoints = static_cast<int>(keep);
+  s.rec->setKeepCheckpoints(static_cast<int>(keep));
   s.progress = progress;
   try {
     s.graph = graphFromStructure(ck.at("structure"), registry, s.seed, error);
@@ -597,20 +481,17 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
     return kExitBadInput;
   }
   // Drop what was written after the checkpoint: those episodes run again.
-  for (auto [name, log, key] :
-       {std::tuple<const char*, AppendLog*, const char*>{"episodes.csv", &s.csv, "csv_bytes"},
-        {"events.jsonl", &s.events, "events_bytes"}})
-    if (const std::string e = s.dir->openLog(name, ck.at(key).get<std::uintmax_t>(), *log);
-        !e.empty()) {
-      err << "error: " << escapeControl(e) << "\n";
-      return kExitBadInput;
-    }
-  s.attachEventLog();
+  if (const std::string e = s.rec->reopenLogs(ck.at("csv_bytes").get<std::uintmax_t>(),
+                                              ck.at("events_bytes").get<std::uintmax_t>());
+      !e.empty()) {
+    err << "error: " << escapeControl(e) << "\n";
+    return kExitBadInput;
+  }
+  s.rec->attach(*s.graph, s.seed);
   for (const auto& w : skipped)
-    s.events.append(jsonText(Json({{"type", "warning"}, {"message", "skipped checkpoint " + w}})));
-  s.events.append(
-      jsonText(Json({{"type", "resume"}, {"from_episode", s.done}, {"episodes", s.target}})));
-  if (const std::string e = s.logError(); !e.empty()) {
+    s.rec->appendEvent(Json({{"type", "warning"}, {"message", "skipped checkpoint " + w}}));
+  s.rec->appendEvent(Json({{"type", "resume"}, {"from_episode", s.done}, {"episodes", s.target}}));
+  if (const std::string e = s.rec->logError(); !e.empty()) {
     err << "error: " << escapeControl(e) << "\n";
     return kExitRunFailed;
   }

@@ -71,7 +71,22 @@ def selection(n_d, at):
     return [[1.0 if c == at + r else 0.0 for c in range(dim)] for r in range(n_d)]
 
 
-def graph(cond, method, task):
+# Learning schedules: section 4.5.2's, and that of chapter 6's behavior modules (section 6.6.2:
+# tau = 2 exp(-0.02 N_eps), alpha = max(0.05, 0.3 exp(-0.002 N_eps))), with which the 3-DoF
+# crawl is learned in about 120 episodes instead of 600.
+SCHEDULES = {
+    "ch4": {"tau0": 5.0, "tau_decay": 0.004, "alpha_min": 0.0,
+            "text": "alpha = 0.3 exp(-0.002 N_eps), Boltzmann tau = 5 exp(-0.004 N_eps)",
+            "where": "section 4.5.2"},
+    "ch6": {"tau0": 2.0, "tau_decay": 0.02, "alpha_min": 0.05,
+            "text": "alpha = max(0.05, 0.3 exp(-0.002 N_eps)), Boltzmann tau = 2 exp(-0.02 N_eps) "
+                    "(the schedule of chapter 6's behavior modules, section 6.6.2)",
+            "where": "section 6.6.2"},
+}
+
+
+def graph(cond, method, task, schedule="ch4"):
+    sch = SCHEDULES[schedule]
     n_d, (alloc, spec) = CONDITIONS[cond]
     over_state = alloc == "file"  # 5-DoF-Dyn's BFs live in eq. 6.20's state
     bf_in = "dof.state" if over_state else "dof.joint_angles"
@@ -111,7 +126,8 @@ def graph(cond, method, task):
         bf, act, q,
         {"id": "learner", "type": "QLambda", "params": {
             "gamma": 0.9, "lambda": 0.9, "alpha0": "$alpha0", "alpha_decay": 0.002,
-            "tau0": "$tau0", "tau_decay": 0.004}},
+            **({"alpha_min": sch["alpha_min"]} if sch["alpha_min"] else {}),
+            "tau0": "$tau0", "tau_decay": sch["tau_decay"]}},
     ]
     L = [
         ("loop.episode_start", "robot.episode_start"),
@@ -164,7 +180,7 @@ def graph(cond, method, task):
     desc = (f"HumanoidML-{task_name} with {label} and {METHODS[method]} (thesis section 4.5.2, "
             f"table 4.1). The 17-joint humanoid learns to {TASK_TEXT[task]}. {n_d}-DoF "
             f"configuration of section 2.4.2, {alloc_text}. Peng's Q(lambda), gamma = lambda = "
-            "0.9, alpha = 0.3 exp(-0.002 N_eps), Boltzmann tau = 5 exp(-0.004 N_eps). Actions "
+            f"0.9, {sch['text']}. Actions "
             "end in target joint angles for the robot's own PD servos (5 ms control cycle).")
     return {
         "skygraph": 1,
@@ -173,7 +189,7 @@ def graph(cond, method, task):
         "params": {
             "max_time": {"value": 20.0, "help": "Episode time limit in seconds (thesis: 20)."},
             "alpha0": {"value": 0.3, "help": "Initial step size of Q(lambda) (section 4.5.2)."},
-            "tau0": {"value": 5.0, "help": "Initial Boltzmann temperature (section 4.5.2)."},
+            "tau0": {"value": sch["tau0"], "help": f"Initial Boltzmann temperature ({sch['where']})."},
         },
         "run": {"episodes": 1000, "seed": 1},
         "nodes": nodes,
@@ -255,6 +271,8 @@ def main():
         methods = ["dcob", "wf_dcob", "grid3", "wf3"] + (["grid5", "wf5"] if cond in GRID5 else [])
         for m in methods:
             write(os.path.join(HERE, "crawl", f"{cond}_{m}.json"), graph(cond, m, task))
+    write(os.path.join(HERE, "crawl", "3dof_grid_dcob_ch6.json"),
+          graph("3dof_grid", "dcob", "crawling", "ch6"))
     for m in ["dcob", "wf_dcob", "grid3", "wf3", "grid5", "wf5"]:
         write(os.path.join(HERE, "turn", f"4dof_grid_{m}.json"), graph("4dof_grid", m, "turning"))
     write(os.path.join(HERE, "collect", "5dof_random.json"), collect_graph())

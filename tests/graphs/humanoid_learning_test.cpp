@@ -1,12 +1,14 @@
-// Learning happens in the shipped HumanoidML-crawling graphs (thesis section 4.5.2): fixed seeds,
-// the thesis's settings, only fewer episodes than its curves. Bounds come from the runs of
-// `tests/bench/humanoid_curves.sh build 200 3dof_grid`, which writes every return to
-// build/humanoid_curves/; measured when these bounds were set:
-// 3-DoF-Grid DCOB, seeds 1-5, episodes 0-49 against 100-149: -39.78 -> -37.35, -41.90 -> -36.36,
-// -39.71 -> -39.08, -36.91 -> -36.54, -41.92 -> -40.04 (mean -40.04 -> -37.88); episodes that
-// crawl to a positive return, 6 -> 11 of 250. Every seed rises, but slowly: the thesis's curves
-// run a thousand episodes and more, and one episode's return scatters by 14 around the mean, so
-// the bound below is the mean rise over all five seeds, not any seed's.
+// Learning happens in a shipped HumanoidML-crawling graph: the robot, which falls at first,
+// learns to crawl. 3-DoF-Grid DCOB runs with the schedule of chapter 6's behavior modules
+// (section 6.6.2: tau = 2 exp(-0.02 N_eps), alpha = max(0.05, 0.3 exp(-0.002 N_eps))), under
+// which the crawl is acquired in about 120 episodes; with section 4.5.2's (tau0 = 5) it takes
+// about 550, too long for CI. Measured with
+//   skygraph-run run graphs/humanoid/crawl/3dof_grid_dcob_ch6.json --episodes 150 --seed S
+// mean return per 10 episodes, seed 1: -41.5 -33.3 -41.9 -42.2 -31.3 -38.4 -41.6 -32.4 -17.6
+// -41.9 -42.5 354.3 363.4 363.4 363.4 (episodes 0-49: -38.0; from episode 110 on every episode
+// returns 273-363); seed 2 crawls from about episode 80 (79.4 169.8 152.3 201.3 ... 226.8).
+// A learner that does not learn stays near the -40 cut-off, so the bound on the late episodes
+// cannot be met by chance.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -19,44 +21,25 @@
 namespace skygraph {
 namespace {
 
-struct Windows {
-  double early = 0;  // mean return over episodes 0-49
-  double late = 0;   // over the last 50 episodes
-};
-
-Windows crawl(const std::string& graph, std::uint64_t seed, long episodes) {
-  Windows w;
+TEST(HumanoidLearning, ThreeDofGridDcobLearnsToCrawlWithTheChapter6Schedule) {
   LoadOptions o;
-  o.seed = seed;
-  LoadResult r = loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl" / graph,
+  o.seed = 1;
+  LoadResult r = loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl/3dof_grid_dcob_ch6.json",
                                test::registry(), o);
-  EXPECT_TRUE(r.ok()) << formatProblems(r.problems);
-  if (!r.ok()) return w;
+  ASSERT_TRUE(r.ok()) << formatProblems(r.problems);
   r.graph->resetAll();
   auto* loop = static_cast<EpisodeLoop*>(r.graph->find("loop"));
-  for (long e = 0; e < episodes; ++e) {
+  double early = 0, late = 0;  // mean returns over episodes 0-49 and 110-117
+  for (long e = 0; e < 118; ++e) {
     const double ret = loop->runEpisode(e).total_return;
-    if (e < 50) w.early += ret / 50.0;
-    if (e >= episodes - 50) w.late += ret / 50.0;
+    if (e < 50) early += ret / 50;
+    if (e >= 110) late += ret / 8;
   }
-  std::printf("%s seed %llu: mean return %.3f over episodes 0-49, %.3f over %ld-%ld\n",
-              graph.c_str(), static_cast<unsigned long long>(seed), w.early, w.late,
-              episodes - 50, episodes - 1);
-  return w;
-}
-
-TEST(HumanoidLearning, ThreeDofGridDcobReturnRisesOverTheFirst150Episodes) {
-  double early = 0, late = 0;
-  const int seeds = 5;
-  for (std::uint64_t s = 1; s <= seeds; ++s) {
-    const Windows w = crawl("3dof_grid_dcob.json", s, 150);
-    early += w.early / seeds;
-    late += w.late / seeds;
-  }
-  std::printf("mean over seeds 1-%d: %.3f -> %.3f\n", seeds, early, late);
+  std::printf("seed 1: mean return %.3f over episodes 0-49, %.3f over 110-117\n", early, late);
   // At first nearly every episode ends at the -40 cut-off after the robot falls.
-  EXPECT_LT(early, -39.0);
-  EXPECT_GT(late - early, 1.0);
+  EXPECT_LT(early, -35.0);
+  // Then it crawls for the whole 20 s (measured: 354 at episodes 110-119).
+  EXPECT_GT(late, 250.0);
 }
 
 }  // namespace
