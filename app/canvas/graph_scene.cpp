@@ -100,6 +100,15 @@ void GraphScene::setProblems(const QHash<QString, QStringList>& by_node) {
   for (NodeItem* n : std::as_const(nodes_)) n->setProblems(problems_.value(n->id()));
 }
 
+QRectF GraphScene::contentRect() const {
+  QRectF r;
+  for (const NodeItem* n : std::as_const(nodes_)) r |= n->sceneBoundingRect();
+  for (const LinkItem* l : std::as_const(links_))
+    if (l->isVisible()) r |= l->sceneBoundingRect();
+  if (callout_) r |= callout_->sceneBoundingRect();
+  return r;
+}
+
 void GraphScene::onNodeAdded(const QString& id) {
   const DocNode* n = doc_->node(id);
   if (!n || nodes_.contains(id)) return;

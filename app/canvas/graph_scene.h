@@ -44,6 +44,11 @@ class GraphScene : public QGraphicsScene {
   // A red badge with the count on each listed node, the problems in its tooltip; nodes not
   // listed lose theirs. Kept for nodes added later, until the next call.
   void setProblems(const QHash<QString, QStringList>& by_node);
+  // The nodes and links, bounded: what itemsBoundingRect() gives, without the sorted list of
+  // every item (ports and labels included) that it builds first, which took most of a second
+  // at 10,000 nodes for each fit, minimap paint and scroll.
+  QRectF contentRect() const;
+  const QHash<QString, NodeItem*>& nodeItems() const { return nodes_; }
 
   // The selected nodes and the links between them as a fragment of the graph file format:
   // {"skygraph": 1, "nodes": [...], "links": [...], "ui": {"nodes": {id: {"x", "y"}}}}.

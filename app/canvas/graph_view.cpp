@@ -178,13 +178,13 @@ void GraphView::updateSceneRect() {
   // Room to pan well past the graph on every side, and never less than what is on screen, so
   // that the view does not jump when the graph shrinks.
   const qreal margin = std::max(viewport()->width(), viewport()->height()) / zoom();
-  QRectF r = scene_->itemsBoundingRect().adjusted(-margin, -margin, margin, margin);
+  QRectF r = scene_->contentRect().adjusted(-margin, -margin, margin, margin);
   r = r.united(mapToScene(viewport()->rect()).boundingRect());
   if (r != sceneRect()) setSceneRect(r);
 }
 
 void GraphView::updateMinimap() {
-  const QRectF items = scene_->itemsBoundingRect();
+  const QRectF items = scene_->contentRect();
   const QRectF visible = mapToScene(viewport()->rect()).boundingRect();
   bool show = minimap_enabled_ && !items.isEmpty() && !visible.contains(items);
   if (show) {
@@ -243,7 +243,7 @@ void GraphView::resetZoom() {
 }
 
 void GraphView::fitAll() {
-  const QRectF items = scene_->itemsBoundingRect();
+  const QRectF items = scene_->contentRect();
   if (items.isEmpty()) {
     resetZoom();
     return;

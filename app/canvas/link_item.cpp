@@ -141,7 +141,9 @@ void LinkItem::updatePath() {
 }
 
 QRectF LinkItem::boundingRect() const {
-  return shape().boundingRect();
+  // The curve lies within its control points; the margin is half the stroke shape() picks by.
+  // Cheap: the scene asks for it far more often than for the shape.
+  return path().controlPointRect().adjusted(-6, -6, 6, 6);
 }
 
 QPainterPath LinkItem::shape() const {

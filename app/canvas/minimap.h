@@ -3,9 +3,12 @@
 // fit.
 #pragma once
 
+#include <QPixmap>
+#include <QPointer>
 #include <QRectF>
 #include <QWidget>
 
+class QGraphicsScene;
 class QGraphicsView;
 
 namespace skygraph::app {
@@ -32,7 +35,15 @@ class Minimap : public QWidget {
   QRectF mapRect() const;  // where shownRect() lands in the widget
   void centerViewAt(const QPointF& minimap_pos);
 
+  // The scene in small, drawn again only when the scene or the part shown changed: scrolling
+  // the view only moves the frame over it.
+  const QPixmap& picture(const QRectF& target);
+
   QGraphicsView* view_;
+  QPointer<QGraphicsScene> watched_;
+  QPixmap picture_;
+  QRectF picture_shown_;
+  bool picture_stale_ = true;
   // Held while dragging: otherwise the map rescales under the mouse as the view moves.
   QRectF frozen_;
 };

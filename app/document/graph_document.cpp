@@ -325,15 +325,15 @@ std::optional<QString> GraphDocument::checkLink(const QString& from, const QStri
   return std::nullopt;
 }
 
-Problems GraphDocument::validate() const {
+LoadResult GraphDocument::check() const {
   const std::string dir = path_.isEmpty() ? std::string(".") : str(QFileInfo(path_).absolutePath());
   if (!path_.isEmpty() && !dirty_ && !file_text_.empty())
-    return loadGraphText(file_text_, str(path_), dir, registry_).problems;
+    return loadGraphText(file_text_, str(path_), dir, registry_);
   const QString label = path_.isEmpty() ? QString("untitled") : path_;
-  Problems problems = loadGraphText(toJson().dump(2), str(label), dir, registry_).problems;
-  for (Problem& p : problems)
+  LoadResult r = loadGraphText(toJson().dump(2), str(label), dir, registry_);
+  for (Problem& p : r.problems)
     p.pos = {};  // lines of our own serialization mean nothing to the user
-  return problems;
+  return r;
 }
 
 Problems GraphDocument::readiness() const {

@@ -14,6 +14,7 @@
 
 #include "engine/core/json_value.h"
 #include "engine/core/registry.h"
+#include "engine/file/graph_file.h"
 #include "engine/file/problems.h"
 
 namespace skygraph::app {
@@ -88,7 +89,12 @@ class GraphDocument : public QObject {
   // Everything the engine's loader finds wrong, at once. While the graph is as read from its
   // file, each problem names that file and its line; once edited, the file and no line (the
   // lines on disk no longer hold the graph); a new graph is "untitled".
-  Problems validate() const;
+  Problems validate() const { return check().problems; }
+  // The engine's load of the document as it is now: its problems, and the graph when there are
+  // none (which the app's first run of an opened file takes instead of loading it again).
+  LoadResult check() const;
+  // A top-level key kept as the file has it ("run", "description", ...), or null.
+  Json topLevel(const std::string& key) const { return rest_.value(key, Json()); }
   // What keeps a graph the engine would load from learning anything: a learner that no reward
   // reaches (its "reward" slot unlinked) or whose actions go nowhere (its "action" signal
   // unlinked). Each names the node and the port.

@@ -51,6 +51,14 @@ QString RunController::load(const Json& graph, const QString& label, const QStri
   lo.seed = seed;
   LoadResult r = loadGraphText(graph.dump(), label.toStdString(), dir.toStdString(), registry_, lo);
   if (!r.ok()) return QString::fromStdString(formatProblems(r.problems));
+  return load(std::move(r), label, seed, episodes);
+}
+
+QString RunController::load(LoadResult r, const QString& label, std::uint64_t seed,
+                            long episodes) {
+  stop();
+  if (!r.ok()) return QString::fromStdString(formatProblems(r.problems));
+  r.graph->reseed(seed);
   EpisodeLoop* loop = nullptr;
   for (const auto& m : r.graph->modules())
     if (auto* l = dynamic_cast<EpisodeLoop*>(m.get())) loop = l;

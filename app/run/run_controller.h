@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/core/graph.h"
+#include "engine/file/graph_file.h"
 #include "engine/run/episode_loop.h"
 #include "engine/run/run_recorder.h"
 
@@ -32,6 +33,8 @@ class RunController : public QObject {
   // Returns the loader's problems as text, empty on success.
   QString load(const Json& graph, const QString& label, const QString& dir, std::uint64_t seed,
                long episodes);
+  // The same for a graph the loader has built already (without problems).
+  QString load(LoadResult loaded, const QString& label, std::uint64_t seed, long episodes);
   // Where the next loaded run records itself: a run directory like `skygraph-run`'s (same files,
   // so `skygraph-run resume` continues it and `learning_curves` plots it), made under `base`
   // when its first episode starts. Empty: runs are not recorded.

@@ -172,6 +172,7 @@ class MainWindow : public QMainWindow {
   // The open graph is loaded paused only to show its maze or robot: Run starts a fresh run.
   bool preview_ = false;
   bool loadable_ = false;  // the engine's loader takes the document as it is now
+  std::unique_ptr<LoadResult> checked_;  // that load, until a run takes it
   // Bumped when the graph changes: pictures the engine thread sent for the last one are dropped.
   int view_generation_ = 0;
 };
