@@ -400,10 +400,20 @@ MazeView::Layout MazeView::layoutFor(const QSizeF& canvas) const {
   const double availH = canvas.height() - 2 * margin - captionH - tickBottom - readoutH;
   const double sideBelow = std::min(availW, availH - stripH);
   const double sideBeside = std::min(availW - f * 1.2 - columnW, availH);
-  const bool beside = sideBeside > sideBelow + 0.5 && columnH <= canvas.height() - 2 * margin;
-  const double side = std::max(10.0, beside ? sideBeside : sideBelow);
+  bool beside = sideBeside > sideBelow + 0.5 && columnH <= canvas.height() - 2 * margin;
+  double side = std::max(10.0, beside ? sideBeside : sideBelow);
+  // A small dock with large type (presentation at 1280x720) left a maze a fifth of the dock
+  // wide beside the names of its layers: then the column keeps only boxes and glyphs.
+  const double compactW = f * (0.45 + 0.85 + 0.4 + 2.0 + 0.55);
+  const double sideCompact = std::min(availW - f * 1.2 - compactW, availH);
+  if (side < 0.8 * sideCompact && columnH <= canvas.height() - 2 * margin) {
+    beside = true;
+    side = sideCompact;
+    l.legend_labels = false;
+  }
+  const double legendW = l.legend_labels ? columnW : compactW;
 
-  const double contentW = tickLeft + side + barTotal + (beside ? f * 1.2 + columnW : 0.0);
+  const double contentW = tickLeft + side + barTotal + (beside ? f * 1.2 + legendW : 0.0);
   const double blockH = captionH + side + tickBottom + readoutH + (beside ? 0.0 : stripH);
   const double x0 = std::max(margin, (canvas.width() - contentW) / 2.0) + tickLeft;
   const double y0 = margin + std::max(0.0, (canvas.height() - 2 * margin - blockH) / 2.0) + captionH;
@@ -416,7 +426,7 @@ MazeView::Layout MazeView::layoutFor(const QSizeF& canvas) const {
     const double x = l.plane.right() + barTotal + f * 1.2;
     double y = std::max(margin, l.plane.center().y() - columnH / 2.0);
     for (size_t i = 0; i < l.legend.size(); ++i) {
-      l.legend[i].rect = QRectF(x, y, columnW, entryH);
+      l.legend[i].rect = QRectF(x, y, legendW, entryH);
       y += entryH + gapY;
     }
   } else {
@@ -971,6 +981,7 @@ void MazeView::paintLegend(QPainter& p, const Layout& l) const {
     paintLegendGlyph(p, e.layer, glyph, f);
     p.restore();
     x = glyph.right() + f * 0.4;
+    if (!l.legend_labels) continue;
 
     p.setPen(avail ? alpha(text, on ? 1.0 : 0.6) : greyed);
     p.setFont(font_);

@@ -116,6 +116,7 @@ class MazeView : public QWidget {
     QRectF caption;
     QRectF readout;
     std::vector<LegendEntry> legend;
+    bool legend_labels = true;  // false: check boxes and glyphs only, the names in tooltips
     double font_px = 12.0;
   };
 

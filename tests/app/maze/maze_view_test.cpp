@@ -545,6 +545,33 @@ class MazeViewTest : public QObject {
     QVERIFY(large.height() > small.height() * 1.3);
   }
 
+  void aSmallDockWithLargeTypeKeepsTheMazeLarge() {
+    // The Maze dock at 1280x720 in presentation mode: about 540x340 px, fonts 1.5x. The names
+    // of the layers beside the maze left it 110 px wide; the legend drops to boxes and glyphs.
+    MazeView view;
+    const QSize canvas(540, 340);
+    view.resize(canvas);
+    view.setSnapshot(bareSnapshot([](int ix, int) { return ix / 3.0; }));
+    view.setFontScale(1.5);
+    const QRectF plane = view.planeRect(canvas);
+    QVERIFY2(plane.width() > 0.33 * canvas.width(), qPrintable(QString::number(plane.width())));
+    const QRectF entry = view.legendRect(Layer::Bfs, canvas);
+    QVERIFY(!entry.isEmpty() && !entry.intersects(plane));
+    QVERIFY(QRectF(QPointF(0, 0), QSizeF(canvas)).contains(entry));
+    // No label is drawn, so the name is in the tooltip, and a click still toggles the layer.
+    QMouseEvent move(QEvent::MouseMove, entry.center(), view.mapToGlobal(entry.center()),
+                     Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(&view, &move);
+    QVERIFY2(view.toolTip().contains("BFs"), qPrintable(view.toolTip()));
+    const bool shown = view.layerShown(Layer::Bfs);
+    QTest::mouseClick(&view, Qt::LeftButton, {}, entry.center().toPoint());
+    QCOMPARE(view.layerShown(Layer::Bfs), !shown);
+    // A dock with room keeps the names: the entry is wider than boxes and glyph alone.
+    const QSize wide(1100, 500);
+    view.resize(wide);
+    QVERIFY(view.legendRect(Layer::Bfs, wide).width() > entry.width() * 1.5);
+  }
+
   // Not a check: with MAZE_SHOTS set to a directory, pictures of the view to look at.
   void shots() {
     const QString dir = qEnvironmentVariable("MAZE_SHOTS");
