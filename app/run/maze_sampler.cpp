@@ -1,5 +1,6 @@
 #include "app/run/maze_sampler.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -154,11 +155,14 @@ std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, boo
   s.robot = std::array<double, 2>{x[0], x[1]};
   s.episode = static_cast<int>(ep);
   s.episode_return = *return_now_;
-  if (settled || now - last_values_ > 5 * period_s) {
-    last_values_ = now;
+  // The V(x) grid evaluates Q of every action at every cell on the engine thread: while a run
+  // goes flat out it is redone once twenty times its cost has passed, so it takes at most 5%.
+  if (settled || now - last_values_ > std::max(5 * period_s, 20 * values_cost_)) {
     values_ = MazeSnapshot{};
     values_.half_size = s.half_size;
     fillValues(values_);
+    last_values_ = wallClock();
+    values_cost_ = last_values_ - now;
   }
   s.value_nx = values_.value_nx;
   s.value_ny = values_.value_ny;

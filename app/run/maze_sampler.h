@@ -46,6 +46,7 @@ class MazeSampler {
   double last_emit_ = 0;
   // V(x) and the arrows change slowly and cost a grid of evaluations: refreshed less often.
   double last_values_ = 0;
+  double values_cost_ = 0;  // wall seconds the last V(x) grid took
   MazeSnapshot values_;
 };
 
