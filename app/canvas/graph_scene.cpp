@@ -804,9 +804,59 @@ void GraphScene::scheduleReroute() {
   QTimer::singleShot(0, this, [this] { rerouteLinks(); });
 }
 
+void GraphScene::scheduleRebundle() {
+  if (rebundle_pending_ || reroute_pending_) return;
+  rebundle_pending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    if (!rebundle_pending_) return;  // a full reroute came first
+    rebundle_pending_ = false;
+    if (bundle_links_) bundleLinks(false);
+  });
+}
+
 void GraphScene::rerouteLinks() {
   reroute_pending_ = false;
+  rebundle_pending_ = false;
+  if (bundle_links_) {
+    bundleLinks(true);
+    return;
+  }
   for (LinkItem* l : std::as_const(links_)) l->updatePath();
+}
+
+void GraphScene::setLinkBundling(bool on) {
+  if (on == bundle_links_) return;
+  bundle_links_ = on;
+  if (on) {
+    bundleLinks(true);
+    return;
+  }
+  for (LinkItem* l : std::as_const(links_)) {
+    // Backward links, which have no bundle, lose their shared depth.
+    if (l->bundle())
+      l->setBundle(std::nullopt);
+    else
+      l->reroute();
+  }
+}
+
+void GraphScene::bundleLinks(bool reroute_all) {
+  std::vector<LinkItem*> items;
+  std::vector<BundleInput> inputs;
+  items.reserve(links_.size());
+  inputs.reserve(links_.size());
+  for (LinkItem* l : std::as_const(links_)) {
+    items.push_back(l);
+    inputs.push_back({l->from()->anchor(), l->to()->anchor(), quintptr(l->from()->node()),
+                      quintptr(l->to()->node()), l->from()->isEvent()});
+  }
+  const std::vector<std::optional<BundleRoute>> routes = bundleRoutes(inputs);
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (routes[i] != items[i]->bundle())
+      items[i]->setBundle(routes[i]);
+    else if (reroute_all)
+      items[i]->reroute();
+  }
 }
 
 }  // namespace skygraph::app

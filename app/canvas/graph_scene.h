@@ -85,8 +85,16 @@ class GraphScene : public QGraphicsScene {
   // A node's card in scene coordinates, without its shadow and selection halo.
   QRectF nodeRect(const QString& id) const;
 
-  // Routes every link anew around the nodes; runs by itself after edits (coalesced).
+  // Links that leave one node and go the same way share a trunk (link_bundles.h), each kind
+  // with its own; while on, this replaces the detours of the links it bundles.
+  void setLinkBundling(bool on);
+  bool bundlesLinks() const { return bundle_links_; }
+
+  // Routes (and bundles) every link anew; runs by itself after edits (coalesced).
   void rerouteLinks();
+  // Bundles anew once the event loop turns, repathing only the links whose bundle moved: what
+  // a bundled link asks for while its node is dragged, cheap enough for every mouse move.
+  void scheduleRebundle();
 
  public slots:
   // A node of `type` with its top-left corner at `pos`, id from the type's name; returns the id.
@@ -140,6 +148,8 @@ class GraphScene : public QGraphicsScene {
   void endLinkDrag();
   void finishLinkDrag(PortItem* target, const QPointF& scene_pos, const QPoint& screen_pos);
   void scheduleReroute();
+  // Every link's bundle anew; `reroute_all` also routes the links whose bundle stayed.
+  void bundleLinks(bool reroute_all);
   void applyLinkStyle(LinkItem* item) const;
   void pushMoves(const QHash<QString, QPointF>& to, const QString& text);
   void refuse(const QString& reason, PortItem* at);
@@ -159,6 +169,8 @@ class GraphScene : public QGraphicsScene {
   EventLinks event_links_ = EventLinks::Show;
   double presentation_scale_ = 1.0;
   bool reroute_pending_ = false;
+  bool rebundle_pending_ = false;
+  bool bundle_links_ = false;
 
   QString last_paste_text_;
   int paste_count_ = 0;

@@ -134,13 +134,20 @@ void GraphView::createActions() {
   QAction* fade_events = event_mode(tr("&Fade Event Links"), "fadeEventLinks", E::Fade);
   QAction* hide_events = event_mode(tr("&Hide Event Links"), "hideEventLinks", E::Hide);
 
+  auto* bundle = new QAction(tr("&Bundle Links"), this);
+  bundle->setObjectName("bundleLinks");
+  bundle->setCheckable(true);
+  bundle->setChecked(scene_->bundlesLinks());
+  connect(bundle, &QAction::toggled, this, [this](bool on) { scene_->setLinkBundling(on); });
+
   presentation_action_ = new QAction(tr("&Presentation Mode"), this);
   presentation_action_->setObjectName("presentationMode");
   presentation_action_->setCheckable(true);
   presentation_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
   connect(presentation_action_, &QAction::toggled, this,
           [this](bool on) { setPresentationScale(on ? kPresentationScale : 1.0); });
-  view_actions_ = {minimap_action_, show_events, fade_events, hide_events, presentation_action_};
+  view_actions_ = {minimap_action_, show_events, fade_events,
+                   hide_events,     bundle,      presentation_action_};
 }
 
 QList<QAction*> GraphView::arrangeActions() const {

@@ -35,8 +35,8 @@ class GraphView : public QGraphicsView {
 
   // For the window's menus, each with its shortcut: auto-layout, align and distribute.
   QList<QAction*> arrangeActions() const;
-  // Checkable view options: the minimap, event links shown, faded or hidden (exclusive), and
-  // presentation mode (presentation scale 1.5).
+  // Checkable view options: the minimap, event links shown, faded or hidden (exclusive), links
+  // bundled, and presentation mode (presentation scale 1.5).
   QList<QAction*> viewActions() const;
 
   // The context menu last opened, while it is open (tests, screenshots).

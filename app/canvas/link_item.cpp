@@ -18,6 +18,7 @@ namespace {
 constexpr qreal kClearance = 14;  // between a detour and the nodes it avoids
 constexpr int kSamples = 48;
 constexpr int kMaxDetourTries = 4;
+constexpr qreal kClimb = 40;  // from a bundle's hub up or down to its lane
 
 }  // namespace
 
@@ -106,38 +107,88 @@ std::vector<QRectF> LinkItem::obstaclesOn(const QPainterPath& p) const {
 }
 
 void LinkItem::updatePath() {
+  reroute();
+  if (!bundle_) return;
+  if (auto* graph = qobject_cast<GraphScene*>(scene())) graph->scheduleRebundle();
+}
+
+void LinkItem::setBundle(const std::optional<BundleRoute>& route) {
+  if (route == bundle_) return;
+  bundle_ = route;
+  reroute();
+}
+
+void LinkItem::reroute() {
   const QPointF a = from_->anchor();
   const QPointF b = to_->anchor();
+  // Until the scene bundles again after a move, the old hubs serve, while the link still runs
+  // forwards far enough to use them.
+  if (bundle_ && bundles(a, b)) {
+    setPath(bundledCourse(a, b));
+    return;
+  }
   if (b.x() >= a.x() - 10) {
-    QPainterPath p = curve(a, b);
-    std::vector<QRectF> hits = obstaclesOn(p);
-    if (hits.empty()) {
-      setPath(p);
-      return;
-    }
-    // Over or under everything in the way, whichever is the shorter way round; a lane that
-    // runs into further nodes takes them in and tries again.
-    QRectF in_way;
-    for (const QRectF& r : hits) in_way |= r;
-    const qreal mid = (a.y() + b.y()) / 2;
-    for (int i = 0; i < kMaxDetourTries; ++i) {
-      const qreal above = in_way.top() - kClearance;
-      const qreal below = in_way.bottom() + kClearance;
-      const qreal lane = std::abs(mid - above) <= std::abs(below - mid) ? above : below;
-      p = detour(a, b, lane);
-      hits = obstaclesOn(p);
-      if (hits.empty()) break;
-      for (const QRectF& r : hits) in_way |= r;
-    }
-    setPath(p);
+    setPath(ownCourse(a, b));
     return;
   }
   // A link that runs backwards would cross the nodes it joins and look like a link between
   // others; it goes round under both instead, each port's row at its own depth so that the
-  // loops of one node do not merge.
+  // loops of one node do not merge, unless they are bundled: then the loops between two nodes
+  // share one depth, a kind apart.
   const qreal bottom = std::max(from_->node()->sceneBoundingRect().bottom(),
                                 to_->node()->sceneBoundingRect().bottom());
-  setPath(loopBelow(a, b, bottom + 16 + from_->pos().y() * 0.2));
+  auto* graph = qobject_cast<const GraphScene*>(scene());
+  const qreal depth = graph && graph->bundlesLinks() ? (from_->isEvent() ? 8 : 0)
+                                                     : from_->pos().y() * 0.2;
+  setPath(loopBelow(a, b, bottom + 16 + depth));
+}
+
+QPainterPath LinkItem::ownCourse(const QPointF& a, const QPointF& b) const {
+  QPainterPath p = curve(a, b);
+  std::vector<QRectF> hits = obstaclesOn(p);
+  if (hits.empty()) return p;
+  // Over or under everything in the way, whichever is the shorter way round; a lane that
+  // runs into further nodes takes them in and tries again.
+  QRectF in_way;
+  for (const QRectF& r : hits) in_way |= r;
+  const qreal mid = (a.y() + b.y()) / 2;
+  for (int i = 0; i < kMaxDetourTries; ++i) {
+    p = detour(a, b, laneAround(in_way, mid));
+    hits = obstaclesOn(p);
+    if (hits.empty()) break;
+    for (const QRectF& r : hits) in_way |= r;
+  }
+  return p;
+}
+
+QPainterPath LinkItem::bundledCourse(const QPointF& a, const QPointF& b) const {
+  BundleRoute r = *bundle_;
+  QPainterPath p = bundledPath(a, b, r);
+  std::vector<QRectF> hits = obstaclesOn(p);
+  if (hits.empty()) return p;
+  // The trunk takes a lane over or under what is in the way, climbing to it right by the hubs
+  // as a detour does, and as a detour takes in further nodes and tries again; the hubs stay, so
+  // that the links of the bundle still meet there and, meeting the same nodes, share the lane.
+  QRectF in_way;
+  for (const QRectF& h : hits) in_way |= h;
+  const qreal mid = (r.source_trunk.y() + r.target_trunk.y()) / 2;
+  const qreal climb = std::min(kClimb, (r.target_hub.x() - r.source_hub.x()) / 3);
+  for (int i = 0; i < kMaxDetourTries; ++i) {
+    const qreal lane = laneAround(in_way, mid);
+    r.source_trunk = QPointF(r.source_hub.x() + climb, lane);
+    r.target_trunk = QPointF(r.target_hub.x() - climb, lane);
+    p = bundledPath(a, b, r);
+    hits = obstaclesOn(p);
+    if (hits.empty()) break;
+    for (const QRectF& h : hits) in_way |= h;
+  }
+  return p;
+}
+
+qreal LinkItem::laneAround(const QRectF& in_way, qreal mid) {
+  const qreal above = in_way.top() - kClearance;
+  const qreal below = in_way.bottom() + kClearance;
+  return std::abs(mid - above) <= std::abs(below - mid) ? above : below;
 }
 
 QRectF LinkItem::boundingRect() const {
