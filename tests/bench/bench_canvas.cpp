@@ -1,6 +1,7 @@
 // The app's speed: loading a graph of 500 nodes and 1000 links into the document and canvas,
-// repainting the canvas at 1920x1080, and a run's episodes per second with the app attached
-// (engine thread, learning curve, maze view) against the same run with no app.
+// repainting the canvas at 1920x1080, routing 2,500 links with and without bundling, and a
+// run's episodes per second with the app attached (engine thread, learning curve, maze view)
+// against the same run with no app.
 //   QT_QPA_PLATFORM=offscreen bench_canvas [--json FILE]
 #include <QApplication>
 #include <QElapsedTimer>
@@ -88,6 +89,39 @@ int main(int argc, char** argv) {
   }
   const double repaint_ms = t.nsecsElapsed() / 1e6 / reps;
 
+  // Bundling on 2,500 links: every link routed anew (what an edit costs) and a repaint, with
+  // bundling off and on.
+  app::GraphDocument bdoc(reg);
+  QUndoStack bundo;
+  app::GraphScene bscene(&bdoc, &bundo);
+  app::GraphView bview(&bscene);
+  bview.resize(1920, 1080);
+  Json spread = bigGraph(1000, 2500);
+  // On a grid, as a laid-out graph is, rather than all at the origin.
+  for (size_t i = 0; i < spread["nodes"].size(); ++i)
+    spread["ui"]["nodes"][spread["nodes"][i]["id"].get<std::string>()] = {
+        {"x", 260.0 * (i % 40)}, {"y", 180.0 * (i / 40)}};
+  bdoc.fromJson(spread);
+  bview.fitAll();
+  auto routeAndPaint = [&](double& route_ms, double& paint_ms) {
+    t.restart();
+    bscene.rerouteLinks();
+    route_ms = t.nsecsElapsed() / 1e6;
+    t.restart();
+    for (int i = 0; i < reps; ++i) {
+      QPainter p(&img);
+      bview.render(&p);
+    }
+    paint_ms = t.nsecsElapsed() / 1e6 / reps;
+  };
+  double route_off_ms, paint_off_ms, route_on_ms, paint_on_ms;
+  routeAndPaint(route_off_ms, paint_off_ms);
+  t.restart();
+  bscene.setLinkBundling(true);
+  const double bundle_on_ms = t.nsecsElapsed() / 1e6;
+  routeAndPaint(route_on_ms, paint_on_ms);
+  const int bundle_links = static_cast<int>(bdoc.links().size());
+
   // A run with the app attached and plotting, against the same run with no app.
   const std::string dcob = std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/maze2d/dcob.json";
   const long episodes = 10000;
@@ -143,12 +177,16 @@ int main(int argc, char** argv) {
               "%.2f ms\n",
               static_cast<int>(doc.nodes().size()), link_count, load_ms, problems.size(),
               repaint_ms);
+  std::printf("bundling: %d links routed in %.1f ms off, %.1f ms on (turned on in %.1f ms); "
+              "repaint %.2f ms off, %.2f ms on\n",
+              bundle_links, route_off_ms, route_on_ms, bundle_on_ms, paint_off_ms, paint_on_ms);
   std::printf("dcob.json, %ld episodes: %.0f episodes/s with the app attached, %.0f with no app "
               "(%.0f%%); longest GUI frame during the run %.1f ms\n",
               episodes, attached, bare, 100 * attached / bare, longest_ms);
   if (!json_file.empty()) {
     Json out = {{"load_ms", load_ms},          {"open_10000_ms", huge_ms},
                 {"repaint_ms", repaint_ms},    {"episodes_per_s_app", attached},
+                {"route_2500_ms", route_off_ms}, {"route_2500_bundled_ms", route_on_ms},
                 {"episodes_per_s_bare", bare}, {"longest_frame_ms", longest_ms}};
     std::ofstream(json_file) << out.dump(2) << "\n";
   }
