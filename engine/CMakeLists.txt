@@ -19,6 +19,9 @@ add_library(skygraph_engine
   run/run_recorder.cpp
   run/runner.cpp
   run/core_nodes.cpp
+  sweep/sweep_file.cpp
+  sweep/sweep_runner.cpp
+  sweep/sweep_summary.cpp
 )
 target_link_libraries(skygraph_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -99,6 +99,8 @@ bool RobotSampler::draw(EpisodeLoop& loop, bool settled) {
     camera.distance = scene.view_distance * request_->zoom.load();
     camera.azimuth = request_->azimuth.load();
     camera.elevation = request_->elevation.load();
+    f.azimuth = camera.azimuth;
+    f.zoom = request_->zoom.load();
     f.image = toQImage(renderer_->render(scene, camera));
     // Mesa's rasteriser runs AVX code: without this the simulation's SSE code after a frame
     // pays the transition penalty of vector_state.h until the next vzeroupper.

@@ -34,6 +34,7 @@ struct RobotFrame {
   int episode = -1;
   bool settled = false;       // drawn where the run stopped, not while it went
   double render_seconds = 0;  // what this frame cost the engine thread
+  double azimuth = 0, zoom = 1;  // the camera it was drawn with (the mouse may have moved since)
 };
 
 // What the view asks of the sampler; shared between the GUI thread (writes) and the engine

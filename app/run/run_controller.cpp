@@ -353,7 +353,9 @@ void RunController::beginRun() {
 void RunController::record(const EpisodeResult& r, double wall) {
   if (!recorder_) return;
   if (const std::string e = recorder_->appendEpisode(r, wall); !e.empty()) return stopRecording(e);
-  checkpoint(false);
+  // The last episode's checkpoint before its row reaches the window, so that the run reads as
+  // finished there once its files are whole.
+  checkpoint(done_.load() >= target_);
 }
 
 void RunController::checkpoint(bool force) {

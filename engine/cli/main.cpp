@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -14,6 +15,8 @@
 
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
+#include "engine/sweep/sweep_runner.h"
+#include "engine/sweep/sweep_summary.h"
 #include "nodes/register_all.h"
 #include "sims/render/render_run.h"
 
@@ -37,6 +40,15 @@ const char* kUsage =
     "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
     "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
     "      T seconds on instead of frames spread over the episode.\n"
+    "  skygraph-run sweep FILE [--jobs N] [--out DIR]\n"
+    "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
+    "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), N processes at\n"
+    "      a time (default: one per core). The same command again skips finished runs and\n"
+    "      resumes the others; DIR/status.json tells how far it is.\n"
+    "  skygraph-run summarize DIR\n"
+    "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
+    "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
+    "      of each claim; written to DIR/summary/ (CSV, JSON, Markdown).\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...] [--max-modules N]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
@@ -46,6 +58,13 @@ const char* kUsage =
     "      (default 1000000).\n"
     "exit codes: 0 done, 2 bad input, 3 failure while running (a write error too),\n"
     "            130 interrupted\n";
+
+// This program's own file, which a sweep starts for each of its runs.
+std::string selfPath(const char* argv0) {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(argv0) : p.string();
+}
 
 int usage(const std::string& problem) {
   std::cerr << "skygraph-run: " << problem << "\n\n" << kUsage;
@@ -94,6 +113,7 @@ struct Args {
   std::string frames = "frames";
   std::vector<long> draw;
   double sheet_from = -1;
+  int jobs = 0;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -132,6 +152,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       if (!parseSeed(value, seed))
         return "--seed needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.seed = seed;
+    } else if (name == "--jobs") {
+      if (!parseLong(value, 1, 4096, n))
+        return "--jobs needs a whole number from 1 to 4096, not '" + escapeControl(value) + "'";
+      r.jobs = static_cast<int>(n);
     } else if (name == "--out") {
       if (value.empty()) return "--out needs a directory";
       r.out = value;
@@ -269,6 +293,26 @@ int main(int argc, char** argv) {
     o.seed = args.seed.value_or(1);
     o.sets = args.sets;
     return render::renderRun(o, registry, std::cout, std::cerr);
+  }
+  if (cmd == "sweep") {
+    if (auto e = parseArgs(rest, {"--jobs", "--out"}, args); !e.empty()) return usage(e);
+    if (args.positional.size() != 1) return usage("sweep needs exactly one sweep FILE");
+    Sweep sweep;
+    if (Problems p = readSweepFile(args.positional[0], registry, sweep); !p.empty()) {
+      std::cerr << formatProblems(p);
+      return kExitBadInput;
+    }
+    SweepOptions o;
+    o.out_dir = args.out;
+    o.jobs = args.jobs;
+    o.run_binary = selfPath(argv[0]);
+    o.progress = isatty(STDOUT_FILENO);
+    return runSweep(args.positional[0], sweep, o, std::cout, std::cerr);
+  }
+  if (cmd == "summarize") {
+    if (auto e = parseArgs(rest, {}, args); !e.empty()) return usage(e);
+    if (args.positional.size() != 1) return usage("summarize needs exactly one sweep DIR");
+    return summarizeSweep(args.positional[0], std::cout, std::cerr);
   }
   if (cmd == "resume") {
     if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);

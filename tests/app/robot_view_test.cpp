@@ -150,13 +150,16 @@ class RobotViewTest : public QObject {
     QTest::mouseMove(canvas, c + QPoint(100, 20));
     QTest::mouseRelease(canvas, Qt::LeftButton, Qt::NoModifier, c + QPoint(100, 20));
     QVERIFY(std::abs(v->request()->azimuth.load() - (azimuth - 40.0)) < 1e-9);
-    QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != before, 10000);
+    // Each mouse move asked for a frame: wait for the one of the last.
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(v->lastFrame().azimuth - (azimuth - 40.0)) < 1e-9, 10000);
+    QVERIFY(v->frameImage() != before);
     const QImage turned = v->frameImage();
     QWheelEvent in(QPointF(c), canvas->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 240),
                    Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(canvas, &in);
     QVERIFY(std::abs(v->request()->zoom.load() - 0.81) < 1e-9);
-    QTRY_VERIFY_WITH_TIMEOUT(v->frameImage() != turned, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(v->lastFrame().zoom - 0.81) < 1e-9, 10000);
+    QVERIFY(v->frameImage() != turned);
     // Closer: the robot's body spans more of the picture.
     const int near = bodyExtent(v->frameImage()), far = bodyExtent(turned);
     QVERIFY2(near > far, qPrintable(QString("%1 vs %2 px").arg(near).arg(far)));

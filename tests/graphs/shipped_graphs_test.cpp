@@ -13,7 +13,7 @@ std::vector<fs::path> shippedGraphs() {
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(test::sourceDir() / "graphs"))
     if (e.path().extension() == ".json" && e.path().parent_path().filename() != "lib" &&
-        e.path().parent_path().filename() != "bfs")
+        e.path().parent_path().filename() != "bfs" && e.path().parent_path().filename() != "sweeps")
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;

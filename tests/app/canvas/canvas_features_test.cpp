@@ -129,7 +129,10 @@ QStringList CanvasFeaturesTest::shippedGraphs() {
   QStringList out;
   QDirIterator it(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs"), {"*.json"}, QDir::Files,
                   QDirIterator::Subdirectories);
-  while (it.hasNext()) out << it.next().mid(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/").size());
+  while (it.hasNext()) {
+    const QString f = it.next().mid(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/").size());
+    if (!f.startsWith("sweeps/")) out << f;  // sweep files are no graphs
+  }
   out.sort();
   return out;
 }

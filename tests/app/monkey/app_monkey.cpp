@@ -416,7 +416,7 @@ QStringList shippedGraphs() {
                   QDirIterator::Subdirectories);
   while (it.hasNext()) {
     const QString f = it.next();
-    if (!f.contains("/bfs/")) out << f;  // basis-function files, not graphs
+    if (!f.contains("/bfs/") && !f.contains("/sweeps/")) out << f;  // BF and sweep files are no graphs
   }
   out.sort();
   return out;

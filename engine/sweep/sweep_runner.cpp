@@ -1,0 +1,305 @@
+#include "engine/sweep/sweep_runner.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "engine/file/input_file.h"
+#include "engine/run/atomic_file.h"
+
+namespace skygraph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<int> g_stop{0};
+void onSignal(int) { g_stop.fetch_add(1); }
+
+struct Run {
+  const SweepCondition* condition = nullptr;
+  std::uint64_t seed = 0;
+  fs::path dir;
+  pid_t pid = -1;
+};
+
+// The episodes_done of the run's newest checkpoint, or -1 when it has none.
+long newestCheckpoint(const fs::path& dir) {
+  long best = -1;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() == 21 && n.rfind("episode-", 0) == 0 && n.substr(16) == ".json")
+      best = std::max(best, std::strtol(n.c_str() + 8, nullptr, 10));
+  }
+  return best;
+}
+
+// Rows written so far (for the progress line; a checkpoint may count fewer).
+long rowsWritten(const fs::path& dir) {
+  std::ifstream in(dir / "episodes.csv");
+  long lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return std::max(0L, lines - 1);
+}
+
+std::vector<std::string> arguments(const Run& r, const Sweep& s) {
+  if (fs::exists(r.dir / "run.json") && newestCheckpoint(r.dir) >= 0)
+    return {"resume", r.dir.string(), "--episodes", std::to_string(s.episodes)};
+  std::vector<std::string> a = {"run",         r.condition->graph.string(),
+                                "--seed",      std::to_string(r.seed),
+                                "--episodes",  std::to_string(s.episodes),
+                                "--out",       r.dir.string(),
+                                "--checkpoint-every", std::to_string(s.checkpoint_every)};
+  for (const auto& [k, v] : r.condition->sets) {
+    a.push_back("--set");
+    a.push_back(k + "=" + v);
+  }
+  return a;
+}
+
+// The run's own process, its stderr appended to `log` (many runs at once would mix on the
+// terminal).
+pid_t spawn(const fs::path& binary, const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> all = {"skygraph-run"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  const int null = ::open("/dev/null", O_RDWR);
+  const int err = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (null >= 0) {
+    dup2(null, 0);
+    dup2(null, 1);
+  }
+  if (err >= 0) dup2(err, 2);
+  execv(binary.c_str(), argv.data());
+  const char msg[] = "error: cannot start skygraph-run\n";
+  (void)!write(2, msg, sizeof msg - 1);
+  _exit(127);
+}
+
+std::string lastLine(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty() && line.rfind("  ", 0) != 0) last = line;
+  return last;
+}
+
+std::string clock(double s) {
+  if (!(s >= 0) || s > 1e8) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  std::ostringstream os;
+  os << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":"
+     << std::setw(2) << std::setfill('0') << t % 60;
+  return os.str();
+}
+
+// Takes `dir` for this sweep: empty or new, or holding this same sweep; refused while another
+// sweep runs there. Returns the lock's descriptor, or -1 and the reason.
+int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, std::string& error) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) {
+    error = "cannot make the sweep directory " + dir.string() + ": " + ec.message();
+    return -1;
+  }
+  const int lock = ::open((dir / "sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0) {
+    error = "another sweep is running in " + dir.string() + " (it holds sweep.lock)";
+    if (lock >= 0) ::close(lock);
+    return -1;
+  }
+  const Json plan = sweepPlan(s);
+  std::string text;
+  if (fs::exists(dir / "sweep.json")) {
+    const std::string e = readInputFile(dir / "sweep.json", kMaxInputFileBytes, text);
+    const Json held = e.empty() ? Json::parse(text, nullptr, false) : Json();
+    if (!held.is_object() || !held.contains("plan")) {
+      error = (dir / "sweep.json").string() + " cannot be read" + (e.empty() ? "" : ": " + e);
+    } else if (held["plan"] != plan) {
+      error = dir.string() + " holds another sweep ('" + held.value("name", std::string("?")) +
+              "', from " + held.value("file", std::string("?")) +
+              "): its conditions, seeds or episodes differ; choose another --out";
+    }
+  } else {
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename() != "sweep.lock") {
+        error = dir.string() + " is not empty and holds no sweep (it has '" +
+                e.path().filename().string() + "'); choose a new or an empty folder for --out";
+        break;
+      }
+    if (error.empty()) {
+      const Json held = {{"skygraph_sweep_dir", 1}, {"name", s.name},
+                         {"file", fs::absolute(file).string()}, {"plan", plan},
+                         {"source", s.source}};
+      error = writeFileAtomically(dir / "sweep.json", held.dump(2) + "\n");
+    }
+  }
+  if (!error.empty()) {
+    ::close(lock);
+    return -1;
+  }
+  return lock;
+}
+
+}  // namespace
+
+void requestSweepStop() { onSignal(SIGINT); }
+
+int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::ostream& out,
+             std::ostream& err) {
+  const fs::path dir = o.out_dir.empty() ? fs::path("sweeps") / fs::path(file).stem().stem()
+                                         : o.out_dir;
+  std::string error;
+  const int lock = takeDirectory(dir, file, s, error);
+  if (lock < 0) {
+    err << "error: " << escapeControl(error) << "\n";
+    return 2;
+  }
+  struct Unlock {
+    int fd;
+    ~Unlock() { ::close(fd); }
+  } unlock{lock};
+
+  std::vector<Run> pending;
+  size_t total = 0, done = 0;
+  for (const SweepCondition& c : s.conditions)
+    for (std::uint64_t seed : s.seeds) {
+      Run r{&c, seed, runPath(dir, c, seed)};
+      ++total;
+      if (newestCheckpoint(r.dir) >= s.episodes) {
+        ++done;
+        continue;
+      }
+      std::error_code ec;
+      fs::create_directories(r.dir.parent_path(), ec);
+      pending.push_back(std::move(r));
+    }
+  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  out << "sweep '" << escapeControl(s.name) << "': " << total << " runs (" << s.conditions.size()
+      << " conditions x " << s.seeds.size() << " seeds, " << s.episodes << " episodes each), "
+      << done << " done already, " << jobs << " at a time, in " << dir.string() << "\n";
+
+  g_stop.store(0);
+  struct sigaction sa {}, old_int {}, old_term {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+
+  using steady = std::chrono::steady_clock;
+  const auto t0 = steady::now();
+  auto last_status = t0 - std::chrono::seconds(10);
+  std::vector<Run> running;
+  Json failures = Json::array();
+  bool forwarded = false;
+  size_t next = 0;
+  const size_t done_before = done;
+  auto status = [&](bool final) {
+    // Whole runs finished, and the rows of those still going.
+    long now_done = static_cast<long>(done) * s.episodes;
+    for (const Run& r : running) now_done += rowsWritten(r.dir);
+    const double elapsed = std::chrono::duration<double>(steady::now() - t0).count();
+    const double rate =
+        (now_done - static_cast<long>(done_before) * s.episodes) / std::max(elapsed, 1e-9);
+    const long all = static_cast<long>(total) * s.episodes;
+    const double eta = rate > 0 ? (all - now_done) / rate : -1;
+    const Json st = {{"name", s.name},
+                     {"runs", total},
+                     {"runs_done", done},
+                     {"runs_running", running.size()},
+                     {"runs_failed", failures.size()},
+                     {"episodes_done", now_done},
+                     {"episodes", all},
+                     {"episodes_per_s", rate},
+                     {"eta_s", eta},
+                     {"finished", final}};
+    writeFileAtomically(dir / "status.json", st.dump(2) + "\n");
+    if (o.progress)
+      out << "\r  runs " << done << "/" << total << "  running " << running.size() << "  "
+          << std::fixed << std::setprecision(1) << rate << std::defaultfloat << " episodes/s  ETA "
+          << clock(eta) << "   " << (final ? "\n" : "") << std::flush;
+  };
+
+  while (next < pending.size() || !running.empty()) {
+    const bool stopping = g_stop.load() > 0;
+    while (!stopping && running.size() < static_cast<size_t>(jobs) && next < pending.size()) {
+      Run r = pending[next++];
+      r.pid = spawn(o.run_binary, arguments(r, s), r.dir.string() + ".log");
+      if (r.pid < 0) {
+        err << "error: cannot start a process: " << std::strerror(errno) << "\n";
+        g_stop.store(1);
+        break;
+      }
+      running.push_back(std::move(r));
+    }
+    if (stopping && !forwarded) {
+      // Each run stops after its current episode with a checkpoint, as on Ctrl-C.
+      for (const Run& r : running) kill(r.pid, SIGINT);
+      forwarded = true;
+    }
+    if (stopping && running.empty()) break;
+    int wstatus = 0;
+    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+    if (pid <= 0) {
+      if (steady::now() - last_status > std::chrono::seconds(1)) {
+        last_status = steady::now();
+        status(false);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    auto it = std::find_if(running.begin(), running.end(), [&](const Run& r) { return r.pid == pid; });
+    if (it == running.end()) continue;
+    const Run r = *it;
+    running.erase(it);
+    const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+    if (code == 0) {
+      ++done;
+      continue;
+    }
+    if (code == 130 && forwarded) continue;  // stopped at a checkpoint; the next sweep resumes it
+    const std::string why = WIFSIGNALED(wstatus)
+                                ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
+                                : "exit " + std::to_string(code) + ": " + lastLine(r.dir.string() + ".log");
+    failures.push_back({{"condition", r.condition->id}, {"seed", r.seed}, {"error", why},
+                        {"log", r.dir.string() + ".log"}});
+    err << (o.progress ? "\n" : "") << "run " << r.condition->id << " seed " << r.seed
+        << " failed (" << escapeControl(why) << "); the other runs go on\n";
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  status(true);
+  writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
+  if (g_stop.load() > 0) {
+    err << "interrupted: " << done << " of " << total
+        << " runs done; every run stopped at a checkpoint. Continue with the same command.\n";
+    return 130;
+  }
+  if (!failures.empty()) {
+    err << failures.size() << " of " << total << " runs failed (listed in "
+        << (dir / "failures.json").string() << "); run the same command again to retry them\n";
+    return 3;
+  }
+  out << "done: " << total << " runs in " << dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace skygraph

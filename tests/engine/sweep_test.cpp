@@ -1,0 +1,295 @@
+// Sweeps through the real skygraph-run: the file's checks, runs equal to `skygraph-run run`
+// whatever the number of jobs, resume after Ctrl-C, the directory rules, and the summary's
+// numbers against ones computed here from the runs' own files.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "engine/sweep/sweep_summary.h"
+#include "tests/support/cli.h"
+
+namespace skygraph {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::runCli;
+
+const std::string kChain = (test::sourceDir() / "graphs/tutorial/chain_walk.json").string();
+
+// A sweep over the chain walk: two step sizes (a grid) and a condition without slip.
+std::string chainSweep(long episodes, const std::string& extra = "") {
+  return R"({
+  "skygraph_sweep": 1,
+  "name": "chain walk",
+  "description": "step sizes",
+  "conditions": [
+    {"id": "alpha", "graph": ")" + kChain + R"(", "grid": {"alpha": [0.05, 0.2]}},
+    {"id": "noslip", "graph": ")" + kChain + R"(", "set": {"slip": 0}}
+  ],
+  "seeds": [1, 2, 3],
+  "episodes": )" + std::to_string(episodes) + R"(,
+  "checkpoint_every": 10,
+  "summary": {"windows": [[0, 9], [20, 29]], "filter_episodes": 5})" + extra + R"(
+})";
+}
+
+fs::path writeFile(const fs::path& dir, const std::string& name, const std::string& text) {
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+// Every column of episodes.csv but wall_time.
+std::vector<std::string> rows(const fs::path& run) {
+  std::vector<std::string> out;
+  std::ifstream in(run / "episodes.csv");
+  for (std::string line; std::getline(in, line);) out.push_back(line.substr(0, line.rfind(',')));
+  return out;
+}
+
+TEST(Sweep, BadFilesAreRefusedNamingFileLineAndColumn) {
+  const fs::path dir = test::freshDir("sweep-bad");
+  struct Case {
+    std::string text, expect;
+  };
+  const std::string head = R"({"skygraph_sweep": 1, "name": "x", "episodes": 5, "seeds": [1],)";
+  const std::string cond = R"("conditions": [{"id": "a", "graph": ")" + kChain + R"("}])";
+  const std::vector<Case> cases = {
+      {R"({"skygraph_sweep": 1, "name": "x", "episodes": 0, "seeds": [1], )" + cond + "}",
+       ":1:48: \"episodes\" must be a whole number >= 1, not 0"},
+      {R"({"skygraph_sweep": 1, "name": "x", "episodes": 5, "seeds": [1, 2, 1], )" + cond + "}",
+       "seed 1 is listed twice"},
+      {head + R"( "conditions": [{"id": "a", "graph": ")" + kChain +
+           R"(", "set": {"alpah": 0.1}}]})",
+       "condition 'a': " + kChain + ": --set alpah: the graph has no parameter 'alpah' (did you mean 'alpha'?)"},
+      {head + R"( "conditions": [{"id": "a", "graph": "no/such.json"}]})",
+       "condition 'a': "},
+      {head + R"( "conditions": [{"id": "a", "graph": "g"}, {"id": "a", "graph": "g"}]})",
+       "condition id 'a' is used twice"},
+      {head + R"( "conditions": [{"id": "../up", "graph": "g"}]})", "must be a folder name"},
+      {head + cond + R"(, "claims": [{"text": "t", "thesis": "q", "condition": "b", "above": "a", "episodes": [0, 1]}]})",
+       "no condition 'b' in this sweep"},
+      {head + cond + R"(, "claims": [{"text": "t", "thesis": "q", "condition": "a", "at_least": 1, "episodes": [0, 9]}]})",
+       "episode 9 is past the sweep's 5 episodes (0-4)"},
+      {head + cond + R"(, "colour": 1})", "unknown key \"colour\""},
+      {R"({"skygraph": 1, "nodes": []})", "\"skygraph_sweep\": 1 is missing"},
+      {"{\"skygraph_sweep\": 1,\n  \"name\": }", ":2:11:"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path f = writeFile(dir, "case" + std::to_string(i) + ".sweep.json", cases[i].text);
+    auto r = runCli({"sweep", f.string(), "--out", (dir / "out").string()});
+    EXPECT_EQ(r.code, 2) << cases[i].text;
+    EXPECT_NE(r.err.find(f.string() + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(cases[i].expect), std::string::npos) << cases[i].expect << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written for a refused sweep";
+  }
+}
+
+TEST(Sweep, EachRunEqualsSkygraphRunWhateverTheNumberOfJobs) {
+  const fs::path dir = test::freshDir("sweep-equal");
+  const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30));
+  for (const char* jobs : {"1", "2"}) {
+    const fs::path out = dir / (std::string("jobs") + jobs);
+    auto r = runCli({"sweep", file.string(), "--jobs", jobs, "--out", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const auto& [cond, set] : std::vector<std::pair<std::string, std::string>>{
+             {"alpha-0.05", "alpha=0.05"}, {"alpha-0.2", "alpha=0.2"}, {"noslip", "slip=0"}})
+      for (const char* seed : {"1", "2", "3"}) {
+        const fs::path solo = dir / ("solo-" + cond + "-" + seed);
+        if (!fs::exists(solo)) {
+          ASSERT_EQ(runCli({"run", kChain, "--seed", seed, "--episodes", "30", "--set", set,
+                            "--out", solo.string()})
+                        .code,
+                    0);
+        }
+        const fs::path run = out / cond / (std::string("seed-") + seed);
+        EXPECT_EQ(rows(run).size(), 31u) << run;
+        EXPECT_EQ(rows(run), rows(solo)) << run;
+      }
+    const Json status = Json::parse(test::readText(out / "status.json"));
+    EXPECT_EQ(status["runs_done"], 9);
+    EXPECT_EQ(status["episodes_done"], 270);
+    EXPECT_EQ(status["finished"], true);
+  }
+  // Run again: nothing to do, nothing changed.
+  const fs::path out = dir / "jobs2";
+  const auto before = rows(out / "noslip" / "seed-2");
+  auto again = runCli({"sweep", file.string(), "--out", out.string()});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("9 done already"), std::string::npos) << again.out;
+  EXPECT_EQ(rows(out / "noslip" / "seed-2"), before);
+}
+
+TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
+  const fs::path dir = test::freshDir("sweep-interrupt");
+  // Two runs, long enough that Ctrl-C lands while both go on, and a third that waits.
+  const fs::path file = writeFile(dir, "chain.sweep.json", R"({"skygraph_sweep": 1,
+    "name": "chain walk", "episodes": 4000, "seeds": [1, 2, 3], "checkpoint_every": 100,
+    "conditions": [{"id": "alpha", "graph": ")" + kChain + R"(", "grid": {"alpha": [0.05]}}]})");
+  const fs::path out = dir / "out";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(SKYGRAPH_RUN_BINARY, "skygraph-run", "sweep", file.c_str(), "--jobs", "2", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Until the first two runs have written rows.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size() < 2000 ||
+          test::readText(out / "alpha-0.05" / "seed-2" / "episodes.csv").size() < 2000))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out / "alpha-0.05" / "seed-3" / "run.json")) << "no run starts after Ctrl-C";
+  EXPECT_LT(test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size(), 60000u)
+      << "Ctrl-C stopped the runs before their end";
+  auto resumed = runCli({"sweep", file.string(), "--jobs", "2", "--out", out.string()});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const fs::path solo = dir / "solo";
+  ASSERT_EQ(runCli({"run", kChain, "--seed", "1", "--episodes", "4000", "--set", "alpha=0.05",
+                    "--out", solo.string()})
+                .code,
+            0);
+  EXPECT_EQ(rows(out / "alpha-0.05" / "seed-1"), rows(solo));
+}
+
+TEST(Sweep, ADirectoryOfAnotherSweepOrInUseIsRefusedAndLeftAsItWas) {
+  const fs::path dir = test::freshDir("sweep-dirs");
+  const fs::path a = writeFile(dir, "a.sweep.json", chainSweep(30));
+  const fs::path b = writeFile(dir, "b.sweep.json", chainSweep(31));
+  const fs::path out = dir / "out";
+  ASSERT_EQ(runCli({"sweep", a.string(), "--out", out.string()}).code, 0);
+  const std::string held = test::readText(out / "sweep.json");
+  auto other = runCli({"sweep", b.string(), "--out", out.string()});
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("holds another sweep ('chain walk', from " + a.string()),
+            std::string::npos)
+      << other.err;
+  EXPECT_EQ(test::readText(out / "sweep.json"), held);
+  // A folder with other things in it.
+  writeFile(dir / "busy", "notes.txt", "mine");
+  auto busy = runCli({"sweep", a.string(), "--out", (dir / "busy").string()});
+  EXPECT_EQ(busy.code, 2);
+  EXPECT_NE(busy.err.find("is not empty and holds no sweep (it has 'notes.txt')"), std::string::npos);
+  // Two sweeps into one directory at once: the second is refused.
+  const int lock = open((out / "sweep.lock").c_str(), O_RDWR);
+  ASSERT_EQ(flock(lock, LOCK_EX | LOCK_NB), 0);
+  auto twice = runCli({"sweep", a.string(), "--out", out.string()});
+  close(lock);
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find("another sweep is running in " + out.string()), std::string::npos);
+}
+
+TEST(Sweep, AFailingRunIsReportedAndTheOthersRun) {
+  const fs::path dir = test::freshDir("sweep-fail");
+  // A walk longer than the learner's table: the run fails once the walker leaves the table.
+  std::string graph = test::readText(kChain);
+  graph.replace(graph.find("\"length\": 11"), 12, "\"length\": 40");
+  const fs::path broken = writeFile(dir, "broken.json", graph);
+  const fs::path file = writeFile(dir, "mixed.sweep.json", R"({"skygraph_sweep": 1,
+    "name": "mixed", "episodes": 50, "seeds": [1, 2],
+    "conditions": [{"id": "broken", "graph": ")" + broken.string() + R"("},
+                   {"id": "fine", "graph": ")" + kChain + R"("}]})");
+  const fs::path out = dir / "out";
+  auto r = runCli({"sweep", file.string(), "--jobs", "2", "--out", out.string()});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("run broken seed 1 failed (exit 3: error: episode"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("module 'learner'"), std::string::npos) << r.err;
+  for (const char* seed : {"seed-1", "seed-2"}) EXPECT_EQ(rows(out / "fine" / seed).size(), 51u);
+  const Json failures = Json::parse(test::readText(out / "failures.json"));
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_EQ(failures[0]["condition"], "broken");
+  auto sum = runCli({"summarize", out.string()});
+  EXPECT_EQ(sum.code, 1);
+  const std::string md = test::readText(out / "summary" / "summary.md");
+  EXPECT_NE(md.find("## Failed runs"), std::string::npos);
+  EXPECT_NE(md.find("| fine | 2 of 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| broken | 0 of 2 |"), std::string::npos) << md;
+}
+
+TEST(Sweep, SummaryNumbersAreThoseOfTheRunsFiles) {
+  const fs::path dir = test::freshDir("sweep-summary");
+  const std::string claims = R"(,
+  "claims": [
+    {"text": "no slip above alpha 0.2", "thesis": "t1", "condition": "noslip", "above": "alpha-0.2", "episodes": [20, 29]},
+    {"text": "alpha 0.05 reaches 5", "thesis": "t2", "condition": "alpha-0.05", "at_least": 5, "episodes": [20, 29]}
+  ])";
+  const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30, claims));
+  const fs::path out = dir / "out";
+  ASSERT_EQ(runCli({"sweep", file.string(), "--out", out.string()}).code, 0);
+  auto r = runCli({"summarize", out.string()});
+  EXPECT_EQ(r.code, 1) << r.err;  // the second claim cannot hold: a return is at most 1 here
+  // Per episode, by hand from the three runs' files.
+  std::vector<std::vector<double>> ret(3);
+  for (int s = 0; s < 3; ++s) {
+    std::ifstream in(out / "noslip" / ("seed-" + std::to_string(s + 1)) / "episodes.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) ret[s].push_back(std::stod(line.substr(line.find(',') + 1)));
+  }
+  std::ifstream csv(out / "summary" / "noslip.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "episode,mean,std,stderr,ci95_low,ci95_high,count,filtered");
+  double filtered = 0;
+  const double a = 1 - std::exp(-1.0 / 5);
+  for (int e = 0; e < 30; ++e) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::vector<double> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(std::stod(cell));
+    const double m = (ret[0][e] + ret[1][e] + ret[2][e]) / 3;
+    double ssq = 0;
+    for (int s = 0; s < 3; ++s) ssq += (ret[s][e] - m) * (ret[s][e] - m);
+    const double sd = std::sqrt(ssq / 2), se = sd / std::sqrt(3.0);
+    filtered = e == 0 ? m : filtered + a * (m - filtered);
+    EXPECT_EQ(c[0], e);
+    EXPECT_NEAR(c[1], m, 1e-12);
+    EXPECT_NEAR(c[2], sd, 1e-12);
+    EXPECT_NEAR(c[3], se, 1e-12);
+    EXPECT_NEAR(c[4], m - 4.303 * se, 1e-9);  // Student's t, 2 degrees of freedom
+    EXPECT_NEAR(c[6], 3, 0);
+    EXPECT_NEAR(c[7], filtered, 1e-12);
+  }
+  const Json summary = Json::parse(test::readText(out / "summary" / "summary.json"));
+  ASSERT_EQ(summary["claims"].size(), 2u);
+  EXPECT_FALSE(summary["claims"][1]["holds"].get<bool>());
+  EXPECT_NE(r.out.find("does not hold: alpha 0.05 reaches 5"), std::string::npos) << r.out;
+  double window = 0;  // noslip over episodes 20-29, the mean of the seeds' means
+  for (int s = 0; s < 3; ++s)
+    for (int e = 20; e < 30; ++e) window += ret[s][e] / 30;
+  EXPECT_NEAR(summary["conditions"]["noslip"]["windows"][1]["mean"].get<double>(), window, 1e-12);
+  EXPECT_NE(test::readText(out / "summary" / "summary.md").find("| noslip | 3 of 3 |"),
+            std::string::npos);
+  EXPECT_EQ(runCli({"summarize", dir.string()}).code, 2);  // no sweep there
+}
+
+TEST(Sweep, LowPassAndTQuantiles) {
+  EXPECT_EQ(lowPass({1, 2, 3}, 0), (std::vector<double>{1, 2, 3}));
+  const double a = 1 - std::exp(-0.5);  // time constant 2
+  const auto y = lowPass({0, 10, 10}, 2);
+  EXPECT_DOUBLE_EQ(y[1], 10 * a);
+  EXPECT_DOUBLE_EQ(y[2], 10 * a + a * (10 - 10 * a));
+  EXPECT_DOUBLE_EQ(t95(1), 12.706);
+  EXPECT_DOUBLE_EQ(t95(9), 2.262);
+  EXPECT_DOUBLE_EQ(t95(1000), 1.96);
+}
+
+}  // namespace
+}  // namespace skygraph
