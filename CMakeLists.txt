@@ -54,6 +54,8 @@ include_directories(${CMAKE_SOURCE_DIR})
 add_subdirectory(engine)
 add_subdirectory(sims)
 add_subdirectory(nodes)
+# The headless CLI composes every node and simulator; it needs no Qt, so it builds without the app.
+add_subdirectory(app/cli)
 
 option(SKYGRAPH_BUILD_APP "Build the Qt workbench (needs Qt 6 and QCustomPlot)" ON)
 if(SKYGRAPH_BUILD_APP)

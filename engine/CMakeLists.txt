@@ -21,6 +21,3 @@ add_library(skygraph_engine
   run/core_nodes.cpp
 )
 target_link_libraries(skygraph_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
-
-add_executable(skygraph-run cli/main.cpp)
-target_link_libraries(skygraph-run PRIVATE skygraph_nodes)

@@ -1,4 +1,5 @@
-// skygraph-run: the headless engine. Runs, resumes and validates graph files, lists node types.
+// skygraph-run: the headless composition root (every node and simulator). Runs, resumes and
+// validates graph files, lists node types, draws episodes.
 #include <unistd.h>
 
 #include <algorithm>
