@@ -28,8 +28,8 @@ target_sources(skygraph_app PRIVATE ${app_view_sources})
 target_compile_definitions(skygraph_app PUBLIC QCUSTOMPLOT_USE_LIBRARY QT_NO_EMIT)
 # Where File > Open and the start page find the shipped graphs when run from the build tree.
 target_compile_definitions(skygraph_app PRIVATE SKYGRAPH_GRAPHS_DIR="${CMAKE_SOURCE_DIR}/graphs")
-target_link_libraries(skygraph_app PUBLIC
-  skygraph_nodes Qt6::Widgets Qt6::Svg Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
+target_link_libraries(skygraph_app PUBLIC skygraph_nodes skygraph_render
+  Qt6::Widgets Qt6::Svg Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
 
 add_executable(skygraph main.cpp)
 target_link_libraries(skygraph PRIVATE skygraph_app)

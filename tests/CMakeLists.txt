@@ -5,7 +5,7 @@ include(GoogleTest)
 function(skygraph_test_suite name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${ARGN})
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE skygraph_nodes GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE skygraph_nodes skygraph_render GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")

@@ -1,17 +1,17 @@
 #include "sims/render/gl_api.h"
 
-#include <GL/osmesa.h>
-
 #include <stdexcept>
 #include <string>
+
+#include "sims/render/osmesa_library.h"
 
 namespace skygraph::render {
 
 namespace {
 
 template <typename Fn>
-void loadEntry(Fn*& slot, const char* name) {
-  OSMESAproc proc = OSMesaGetProcAddress(name);
+void loadEntry(const OsmesaLibrary& osmesa, Fn*& slot, const char* name) {
+  OSMESAproc proc = osmesa.GetProcAddress(name);
   if (proc == nullptr) {
     throw std::runtime_error(std::string("render: OSMesa does not provide ") + name);
   }
@@ -20,9 +20,9 @@ void loadEntry(Fn*& slot, const char* name) {
 
 }  // namespace
 
-GlApi GlApi::load() {
+GlApi GlApi::load(const OsmesaLibrary& osmesa) {
   GlApi gl{};
-#define SKYGRAPH_GL_ENTRY(name) loadEntry(gl.name, "gl" #name)
+#define SKYGRAPH_GL_ENTRY(name) loadEntry(osmesa, gl.name, "gl" #name)
   SKYGRAPH_GL_ENTRY(Begin);
   SKYGRAPH_GL_ENTRY(BindTexture);
   SKYGRAPH_GL_ENTRY(BlendFunc);

@@ -4,6 +4,8 @@
 
 namespace skygraph::render {
 
+struct OsmesaLibrary;
+
 // Every GL entry point the renderer uses, fetched from OSMesa at run time. In the Qt app
 // process libOpenGL is also loaded and its gl* symbols would win the dynamic link, sending
 // calls to a dispatch table that has no OSMesa context; calling through these pointers
@@ -65,7 +67,7 @@ struct GlApi {
   void(GLAPIENTRY* Viewport)(GLint, GLint, GLsizei, GLsizei);
 
   // Throws std::runtime_error naming the first entry point OSMesa does not provide.
-  static GlApi load();
+  static GlApi load(const OsmesaLibrary& osmesa);
 };
 
 }  // namespace skygraph::render

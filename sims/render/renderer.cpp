@@ -1,7 +1,5 @@
 #include "sims/render/renderer.h"
 
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "sims/render/gl_api.h"
+#include "sims/render/osmesa_library.h"
 
 namespace skygraph::render {
 
@@ -114,19 +113,20 @@ Renderer::Renderer(int width, int height, int supersample)
     throw std::invalid_argument("render: supersample " + std::to_string(supersample) +
                                 " must be 1 to 4");
   }
+  osmesa_ = &OsmesaLibrary::get();
   // Stencil bits keep overlapping shadow polygons from darkening the ground twice.
-  context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  context_ = osmesa_->CreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (context_ == nullptr) throw std::runtime_error("render: OSMesa could not create a context");
   try {
     const int w = width * supersample, h = height * supersample;
     buffer_.resize(static_cast<size_t>(w) * h * 4);
-    if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, w, h)) {
+    if (!osmesa_->MakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, w, h)) {
       throw std::runtime_error("render: OSMesa could not bind a " + sizeText(w, h) + " buffer");
     }
-    gl_ = std::make_unique<GlApi>(GlApi::load());
+    gl_ = std::make_unique<GlApi>(GlApi::load(*osmesa_));
     makeGroundTexture();
   } catch (...) {
-    OSMesaDestroyContext(context_);
+    osmesa_->DestroyContext(context_);
     throw;
   }
   sphere_ = makeRoundMesh(false);
@@ -142,7 +142,7 @@ Renderer::Renderer(int width, int height, int supersample)
   }
 }
 
-Renderer::~Renderer() { OSMesaDestroyContext(context_); }
+Renderer::~Renderer() { osmesa_->DestroyContext(context_); }
 
 void Renderer::makeGroundTexture() {
   const GlApi& gl = *gl_;
@@ -341,7 +341,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   const GlApi& gl = *gl_;
   const int w = width_ * supersample_, h = height_ * supersample_;
   // Another renderer on this thread may have taken the current context since the last frame.
-  if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, w, h)) {
+  if (!osmesa_->MakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, w, h)) {
     throw std::runtime_error("render: OSMesa could not bind the frame buffer");
   }
   gl.Viewport(0, 0, w, h);

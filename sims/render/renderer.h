@@ -11,6 +11,7 @@ struct osmesa_context;
 namespace skygraph::render {
 
 struct GlApi;
+struct OsmesaLibrary;
 
 // Draws scenes offscreen with OSMesa's software rasteriser, so it works without a display and
 // inside the Qt app alike. Not thread-safe: one Renderer per thread.
@@ -18,7 +19,8 @@ class Renderer {
  public:
   // supersample > 1 renders at that multiple of the size and averages down, smoothing edges at
   // supersample^2 the fill cost. Throws std::invalid_argument for an empty size and
-  // std::runtime_error when OSMesa cannot create a context.
+  // std::runtime_error when OSMesa cannot be loaded (the first Renderer loads it) or cannot
+  // create a context.
   Renderer(int width, int height, int supersample = 1);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -52,6 +54,7 @@ class Renderer {
   int width_;
   int height_;
   int supersample_;
+  const OsmesaLibrary* osmesa_ = nullptr;
   osmesa_context* context_ = nullptr;
   std::unique_ptr<GlApi> gl_;
   std::vector<uint8_t> buffer_;

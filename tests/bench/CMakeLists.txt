@@ -18,8 +18,13 @@ if(SKYGRAPH_BUILD_APP)
 endif()
 
 add_executable(bench_humanoid bench_humanoid.cpp)
-target_link_libraries(bench_humanoid PRIVATE skygraph_nodes)
+target_link_libraries(bench_humanoid PRIVATE skygraph_nodes skygraph_render)
 target_compile_definitions(bench_humanoid PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(bench_load bench_load.cpp)
 target_link_libraries(bench_load PRIVATE skygraph_nodes)
+
+add_executable(bench_startup bench_startup.cpp)
+target_compile_definitions(bench_startup PRIVATE
+  SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
+add_dependencies(bench_startup skygraph-run)

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/support/run_helpers.h"
@@ -25,14 +26,18 @@ inline std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
-inline CliResult runCli(const std::vector<std::string>& args) {
+// `env` is set for the binary only, as NAME=VALUE before a shell command.
+inline CliResult runCli(const std::vector<std::string>& args,
+                        const std::vector<std::pair<std::string, std::string>>& env = {}) {
   // ctest runs tests side by side: each gets its own folder for the output.
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = std::string("cli-") + info->test_suite_name() + "-" + info->name();
   for (char& ch : name)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
   const auto dir = freshDir(name);
-  std::string cmd = shellQuote(SKYGRAPH_RUN_BINARY);
+  std::string cmd;
+  for (const auto& [var, value] : env) cmd += var + "=" + shellQuote(value) + " ";
+  cmd += shellQuote(SKYGRAPH_RUN_BINARY);
   for (const auto& a : args) cmd += " " + shellQuote(a);
   cmd += " </dev/null >" + shellQuote((dir / "out").string()) + " 2>" +
          shellQuote((dir / "err").string());
