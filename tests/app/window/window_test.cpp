@@ -69,9 +69,10 @@ class WindowTest : public QObject {
     QTest::qWait(100);
     QCOMPARE(finished.count(), 1);  // one action does not finish an episode of this walk
     w.runner()->run();
-    // The state is read at once, the episodes arrive as queued signals: wait for those.
+    // The episodes arrive as queued signals: wait for those. The engine writes its last
+    // checkpoint after the last episode and only then says Finished: wait for that too.
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 100, 20000);
-    QCOMPARE(w.runner()->state(), RunController::State::Finished);
+    QTRY_COMPARE(w.runner()->state(), RunController::State::Finished);
   }
 
   void canvasEditsDuringARunReachTheEngineAtASafePoint() {
