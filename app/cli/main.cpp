@@ -41,11 +41,12 @@ const char* kUsage =
     "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
     "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
     "      T seconds on instead of frames spread over the episode.\n"
-    "  skygraph-run sweep FILE [--jobs N] [--out DIR]\n"
+    "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
     "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
     "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), N processes at\n"
     "      a time (default: one per core). The same command again skips finished runs and\n"
-    "      resumes the others; DIR/status.json tells how far it is.\n"
+    "      resumes the others; DIR/status.json tells how far it is. --slurm-script writes\n"
+    "      DIR/sweep.sbatch, a Slurm array job of one task per run; --task K runs run K only.\n"
     "  skygraph-run summarize DIR\n"
     "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
@@ -115,6 +116,8 @@ struct Args {
   std::vector<long> draw;
   double sheet_from = -1;
   int jobs = 0;
+  long task = -1;
+  bool slurm_script = false;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -139,6 +142,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       r.json = true;
       continue;
     }
+    if (name == "--slurm-script") {
+      r.slurm_script = true;
+      continue;
+    }
     if (!has_value) {
       if (i + 1 >= a.size()) return "option " + name + " needs a value";
       value = a[++i];
@@ -153,6 +160,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       if (!parseSeed(value, seed))
         return "--seed needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.seed = seed;
+    } else if (name == "--task") {
+      if (!parseLong(value, 0, n))
+        return "--task needs a whole number >= 0, not '" + escapeControl(value) + "'";
+      r.task = n;
     } else if (name == "--jobs") {
       if (!parseLong(value, 1, 4096, n))
         return "--jobs needs a whole number from 1 to 4096, not '" + escapeControl(value) + "'";
@@ -296,7 +307,8 @@ int main(int argc, char** argv) {
     return render::renderRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "sweep") {
-    if (auto e = parseArgs(rest, {"--jobs", "--out"}, args); !e.empty()) return usage(e);
+    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script"}, args); !e.empty())
+      return usage(e);
     if (args.positional.size() != 1) return usage("sweep needs exactly one sweep FILE");
     Sweep sweep;
     if (Problems p = readSweepFile(args.positional[0], registry, sweep); !p.empty()) {
@@ -307,7 +319,9 @@ int main(int argc, char** argv) {
     o.out_dir = args.out;
     o.jobs = args.jobs;
     o.run_binary = selfPath(argv[0]);
-    o.progress = isatty(STDOUT_FILENO);
+    o.progress = isatty(STDOUT_FILENO) && args.task < 0;
+    o.task = args.task;
+    if (args.slurm_script) return writeSlurmScript(args.positional[0], sweep, o, std::cout, std::cerr);
     return runSweep(args.positional[0], sweep, o, std::cout, std::cerr);
   }
   if (cmd == "summarize") {

@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -28,6 +30,10 @@ namespace {
 
 std::atomic<int> g_stop{0};
 void onSignal(int) { g_stop.fetch_add(1); }
+
+fs::path sweepDir(const fs::path& file, const SweepOptions& o) {
+  return o.out_dir.empty() ? fs::path("sweeps") / fs::path(file).stem().stem() : o.out_dir;
+}
 
 struct Run {
   const SweepCondition* condition = nullptr;
@@ -113,7 +119,8 @@ std::string clock(double s) {
 
 // Takes `dir` for this sweep: empty or new, or holding this same sweep; refused while another
 // sweep runs there. Returns the lock's descriptor, or -1 and the reason.
-int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, std::string& error) {
+int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, bool shared,
+                  std::string& error) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) {
@@ -121,7 +128,7 @@ int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, std
     return -1;
   }
   const int lock = ::open((dir / "sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0) {
+  if (lock < 0 || flock(lock, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     error = "another sweep is running in " + dir.string() + " (it holds sweep.lock)";
     if (lock >= 0) ::close(lock);
     return -1;
@@ -163,12 +170,69 @@ int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, std
 
 void requestSweepStop() { onSignal(SIGINT); }
 
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int writeSlurmScript(const fs::path& file, const Sweep& s, const SweepOptions& o,
+                     std::ostream& out, std::ostream& err) {
+  const fs::path dir = fs::absolute(sweepDir(file, o));
+  std::string error;
+  const int lock = takeDirectory(dir, file, s, false, error);
+  if (lock < 0) {
+    err << "error: " << escapeControl(error) << "\n";
+    return 2;
+  }
+  ::close(lock);
+  const size_t runs = s.conditions.size() * s.seeds.size();
+  std::string name;
+  for (char c : s.name) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  std::ostringstream sh;
+  sh << "#!/bin/bash\n"
+     << "#SBATCH --job-name=" << name.substr(0, 40) << "\n"
+     << "#SBATCH --array=0-" << runs - 1 << "\n"
+     << "#SBATCH --ntasks=1\n"
+     << "#SBATCH --cpus-per-task=1\n"
+     << "#SBATCH --time=" << s.slurm_time << "\n"
+     << "#SBATCH --mem=" << s.slurm_memory << "\n"
+     << "#SBATCH --output=" << (dir / "slurm-%A_%a.out").string() << "\n"
+     << "# " << s.name << ": " << runs << " runs (" << s.conditions.size() << " conditions x "
+     << s.seeds.size() << " seeds), one array task each, written by skygraph-run sweep "
+     << "--slurm-script.\n"
+     << "# Submit it as it is: sbatch " << (dir / "sweep.sbatch").string() << "\n"
+     << "# A task that ran out of time resumes from its newest checkpoint when the script is\n"
+     << "# submitted again; finished runs are skipped. Then: skygraph-run summarize "
+     << dir.string() << "\n"
+     << "exec " << quoted(fs::absolute(o.run_binary).string()) << " sweep "
+     << quoted(fs::absolute(file).string()) << " --out " << quoted(dir.string())
+     << " --task \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job: submit it with "
+        "sbatch}\"\n";
+  if (const std::string e = writeFileAtomically(dir / "sweep.sbatch", sh.str()); !e.empty()) {
+    err << "error: " << escapeControl(e) << "\n";
+    return 3;
+  }
+  ::chmod((dir / "sweep.sbatch").c_str(), 0755);
+  out << "wrote " << (dir / "sweep.sbatch").string() << ": " << runs
+      << " array tasks; submit it with sbatch\n";
+  return 0;
+}
+
 int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::ostream& out,
              std::ostream& err) {
-  const fs::path dir = o.out_dir.empty() ? fs::path("sweeps") / fs::path(file).stem().stem()
-                                         : o.out_dir;
+  const fs::path dir = sweepDir(file, o);
+  const long runs = static_cast<long>(s.conditions.size() * s.seeds.size());
+  if (o.task >= runs) {
+    err << "error: --task " << o.task << ": the sweep has runs 0-" << runs - 1 << "\n";
+    return 2;
+  }
   std::string error;
-  const int lock = takeDirectory(dir, file, s, error);
+  const int lock = takeDirectory(dir, file, s, o.task >= 0, error);
   if (lock < 0) {
     err << "error: " << escapeControl(error) << "\n";
     return 2;
@@ -180,8 +244,10 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
 
   std::vector<Run> pending;
   size_t total = 0, done = 0;
+  long index = -1;
   for (const SweepCondition& c : s.conditions)
     for (std::uint64_t seed : s.seeds) {
+      if (o.task >= 0 && ++index != o.task) continue;
       Run r{&c, seed, runPath(dir, c, seed)};
       ++total;
       if (newestCheckpoint(r.dir) >= s.episodes) {
@@ -231,7 +297,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
                      {"episodes_per_s", rate},
                      {"eta_s", eta},
                      {"finished", final}};
-    writeFileAtomically(dir / "status.json", st.dump(2) + "\n");
+    if (o.task < 0) writeFileAtomically(dir / "status.json", st.dump(2) + "\n");
     if (o.progress)
       out << "\r  runs " << done << "/" << total << "  running " << running.size() << "  "
           << std::fixed << std::setprecision(1) << rate << std::defaultfloat << " episodes/s  ETA "
@@ -287,7 +353,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   status(true);
-  writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
+  if (o.task < 0) writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
   if (g_stop.load() > 0) {
     err << "interrupted: " << done << " of " << total
         << " runs done; every run stopped at a checkpoint. Continue with the same command.\n";

@@ -15,6 +15,9 @@ struct SweepOptions {
   int jobs = 0;                      // processes at a time; 0: one per core
   std::filesystem::path run_binary;  // the skygraph-run that runs each run
   bool progress = false;             // a progress line (for terminals)
+  // Only the run of this index (conditions in order, seeds within each), as one Slurm array
+  // task runs it; tasks run side by side, so they share the directory and write no status.
+  long task = -1;
 };
 
 // Exit codes as `skygraph-run`'s: 0 every run done, 2 bad input (another sweep's directory, a
@@ -22,6 +25,12 @@ struct SweepOptions {
 // interrupted (every worker stopped at a checkpoint; run it again to go on).
 int runSweep(const std::filesystem::path& sweep_file, const Sweep& sweep, const SweepOptions& o,
              std::ostream& out, std::ostream& err);
+
+// Writes DIR/sweep.sbatch, a Slurm array job with one task per run (time and memory from the
+// sweep file's "slurm"), that a cluster user submits as it is; takes DIR as runSweep does.
+// `run_binary` and the files are named by absolute path, as the nodes see them.
+int writeSlurmScript(const std::filesystem::path& sweep_file, const Sweep& sweep,
+                     const SweepOptions& o, std::ostream& out, std::ostream& err);
 
 // The first SIGINT/SIGTERM to a running sweep stops it (see runSweep).
 void requestSweepStop();

@@ -133,7 +133,7 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
   const fs::path dir = test::freshDir("sweep-interrupt");
   // Two runs, long enough that Ctrl-C lands while both go on, and a third that waits.
   const fs::path file = writeFile(dir, "chain.sweep.json", R"({"skygraph_sweep": 1,
-    "name": "chain walk", "episodes": 4000, "seeds": [1, 2, 3], "checkpoint_every": 100,
+    "name": "chain walk", "episodes": 200000, "seeds": [1, 2, 3], "checkpoint_every": 1000,
     "conditions": [{"id": "alpha", "graph": ")" + kChain + R"(", "grid": {"alpha": [0.05]}}]})");
   const fs::path out = dir / "out";
   const pid_t pid = fork();
@@ -157,12 +157,13 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_FALSE(fs::exists(out / "alpha-0.05" / "seed-3" / "run.json")) << "no run starts after Ctrl-C";
-  EXPECT_LT(test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size(), 60000u)
+  // A whole run writes about 6.6 MB.
+  EXPECT_LT(test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size(), 3300000u)
       << "Ctrl-C stopped the runs before their end";
   auto resumed = runCli({"sweep", file.string(), "--jobs", "2", "--out", out.string()});
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   const fs::path solo = dir / "solo";
-  ASSERT_EQ(runCli({"run", kChain, "--seed", "1", "--episodes", "4000", "--set", "alpha=0.05",
+  ASSERT_EQ(runCli({"run", kChain, "--seed", "1", "--episodes", "200000", "--set", "alpha=0.05",
                     "--out", solo.string()})
                 .code,
             0);
@@ -278,6 +279,47 @@ TEST(Sweep, SummaryNumbersAreThoseOfTheRunsFiles) {
   EXPECT_NE(test::readText(out / "summary" / "summary.md").find("| noslip | 3 of 3 |"),
             std::string::npos);
   EXPECT_EQ(runCli({"summarize", dir.string()}).code, 2);  // no sweep there
+}
+
+TEST(Sweep, TheSlurmScriptsTasksGiveTheLocalSweepsRuns) {
+  const fs::path dir = test::freshDir("sweep-slurm");
+  const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30, R"(,
+  "slurm": {"time": "00:10:00", "memory": "500M"})"));
+  const fs::path out = dir / "cluster";
+  auto w = runCli({"sweep", file.string(), "--out", out.string(), "--slurm-script"});
+  ASSERT_EQ(w.code, 0) << w.err;
+  const std::string script = test::readText(out / "sweep.sbatch");
+  for (const std::string& line :
+       {std::string("#SBATCH --array=0-8\n"), std::string("#SBATCH --time=00:10:00\n"),
+        std::string("#SBATCH --mem=500M\n"), "#SBATCH --output=" + out.string() + "/slurm-%A_%a.out\n"})
+    EXPECT_NE(script.find(line), std::string::npos) << line << script;
+  EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
+  EXPECT_FALSE(fs::exists(out / "noslip")) << "writing the script runs nothing";
+  // A real Slurm needs slurmctld, slurmd and munge running; where they are not, each array
+  // task's command runs in turn, as the array job would run it.
+  if (std::system("command -v sbatch > /dev/null 2>&1") == 0)
+    std::printf("sbatch is installed, but this test does not start a Slurm: tasks run in turn\n");
+  else
+    std::printf("Slurm is not installed here: running each array task in turn\n");
+  for (int k = 0; k < 9; ++k) {
+    const std::string cmd = "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " +
+                            test::shellQuote((out / "sweep.sbatch").string()) + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "task " << k;
+  }
+  EXPECT_NE(std::system(("bash " + test::shellQuote((out / "sweep.sbatch").string()) +
+                         " > /dev/null 2>&1").c_str()),
+            0) << "outside an array job the script refuses";
+  auto past = runCli({"sweep", file.string(), "--out", out.string(), "--task", "9"});
+  EXPECT_EQ(past.code, 2);
+  EXPECT_NE(past.err.find("--task 9: the sweep has runs 0-8"), std::string::npos) << past.err;
+  const fs::path local = dir / "local";
+  ASSERT_EQ(runCli({"sweep", file.string(), "--jobs", "2", "--out", local.string()}).code, 0);
+  for (const char* cond : {"alpha-0.05", "alpha-0.2", "noslip"})
+    for (const char* seed : {"seed-1", "seed-2", "seed-3"}) {
+      EXPECT_EQ(rows(out / cond / seed).size(), 31u) << cond << seed;
+      EXPECT_EQ(rows(out / cond / seed), rows(local / cond / seed)) << cond << seed;
+    }
+  EXPECT_EQ(runCli({"summarize", out.string()}).code, 0);
 }
 
 TEST(Sweep, LowPassAndTQuantiles) {
