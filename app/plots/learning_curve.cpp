@@ -281,6 +281,7 @@ void LearningCurvePlot::appendEpisode(int run, double episode, double control_st
   Run& r = runs_[static_cast<std::size_t>(run)];
   const Point p{episode, control_steps, wall_time, value};
   r.points.push_back(p);
+  const bool first = r.points.size() == 1;
   const double s = r.ema.push(value);
   r.smoothed.push_back(s);
   if (aggregate_ == Aggregate::None) {
@@ -290,6 +291,7 @@ void LearningCurvePlot::appendEpisode(int run, double episode, double control_st
     r.smooth->addData(x, log_y_ && s <= 0.0 ? nan : s);
   }
   groups_[static_cast<std::size_t>(r.group)].dirty = true;
+  if (first) updateLegendNames();  // a run without episodes has no entry
   scheduleReplot();
 }
 
@@ -394,6 +396,7 @@ void LearningCurvePlot::updateLegendNames() {
   plot_->legend->clearItems();
   if (aggregate_ == Aggregate::None) {
     for (const Run& r : runs_) {
+      if (r.points.empty()) continue;  // a run reset before its first episode, or not begun
       const Group& g = groups_[static_cast<std::size_t>(r.group)];
       QString label = r.name;
       if (g.runs.size() > 1 && r.name == g.name) {
@@ -406,6 +409,10 @@ void LearningCurvePlot::updateLegendNames() {
   } else {
     const QString spread = aggregate_ == Aggregate::MeanStderr ? tr("s.e.") : tr("std");
     for (const Group& g : groups_) {
+      if (std::none_of(g.runs.begin(), g.runs.end(), [&](int i) {
+            return !runs_[static_cast<std::size_t>(i)].points.empty();
+          }))
+        continue;
       g.mean->setName(g.runs.size() > 1 ? tr("%1 (mean ± %2, %3 runs)").arg(g.name, spread).arg(g.runs.size())
                                         : g.name);
       g.mean->addToLegend();

@@ -456,6 +456,18 @@ void MainWindow::buildActions() {
     }
   });
   plot_run->setObjectName("plotRecordedRun");
+  QAction* open_sweep = runm->addAction(tr("Open a s&weep..."), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Sweep directory to plot"),
+                                                        QDir::currentPath() + "/sweeps");
+    if (d.isEmpty()) return;
+    if (const QString err = openSweep(d); !err.isEmpty()) {
+      status_->setText(err);
+      if (options_.offer_recovery) QMessageBox::warning(this, tr("Cannot open the sweep"), err);
+    }
+  });
+  open_sweep->setObjectName("openSweep");
+  open_sweep->setToolTip(tr("Plots every run of a sweep directory (skygraph-run sweep), each "
+                            "condition as the mean of its seeds with a band"));
   plot_run->setToolTip(tr("Adds the learning curve of a run directory (from this app or "
                           "skygraph-run) to the plot"));
   applyRecordFolder();
@@ -515,6 +527,37 @@ QString MainWindow::plotRunDirectory(const QString& dir) {
   const int run = plot_->addRun(label, dir);
   for (const EpisodeRow& r : rows) plot_->appendEpisode(run, r.episode, r.steps, r.wall_time, r.ret);
   status_->setText(tr("Plotted %1 episodes of %2").arg(rows.size()).arg(dir));
+  return {};
+}
+
+QString MainWindow::openSweep(const QString& dir) {
+  QFile f(dir + "/sweep.json");
+  if (!f.open(QIODevice::ReadOnly))
+    return tr("%1 has no sweep.json: it is not a sweep directory (skygraph-run sweep makes one)")
+        .arg(dir);
+  const Json held = Json::parse(f.readAll().toStdString(), nullptr, false);
+  if (!held.is_object() || !held.contains("plan") || !held["plan"].is_object() ||
+      !held["plan"].value("conditions", Json()).is_array() ||
+      !held["plan"].value("seeds", Json()).is_array())
+    return tr("%1/sweep.json is not a sweep directory's record").arg(dir);
+  int runs = 0;
+  for (const Json& c : held["plan"]["conditions"]) {
+    const QString id = QString::fromStdString(c.value("id", std::string()));
+    for (const Json& seed : held["plan"]["seeds"]) {
+      const QString run = QString("%1/%2/seed-%3").arg(dir, id).arg(seed.dump().c_str());
+      std::vector<EpisodeRow> rows;
+      if (!readEpisodesCsv(run, rows).isEmpty() || rows.empty()) continue;  // not started yet
+      const int i = plot_->addRun(QString("%1 seed %2").arg(id).arg(seed.dump().c_str()), id);
+      for (const EpisodeRow& r : rows) plot_->appendEpisode(i, r.episode, r.steps, r.wall_time, r.ret);
+      ++runs;
+    }
+  }
+  if (runs == 0) return tr("%1: no run of this sweep has episodes yet").arg(dir);
+  // Conditions as the thesis draws them: the mean over seeds, with a band.
+  plot_->setAggregate(LearningCurvePlot::Aggregate::MeanStderr);
+  status_->setText(tr("Plotted %1 runs of the sweep '%2'")
+                       .arg(runs)
+                       .arg(QString::fromStdString(held.value("name", std::string()))));
   return {};
 }
 

@@ -95,6 +95,8 @@ class MainWindow : public QMainWindow {
   // Adds the learning curve of a run directory's episodes.csv to the plot; an error naming the
   // file and line, or empty.
   QString plotRunDirectory(const QString& dir);
+  // Adds every run of a sweep directory, each condition a group the plot averages with a band.
+  QString openSweep(const QString& dir);
   const QString& lastRunDirectory() const { return last_run_dir_; }
   // Loads the recovery copy left by a session that did not close normally; false if none.
   bool restoreRecovery();

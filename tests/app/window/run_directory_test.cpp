@@ -12,6 +12,7 @@
 #include <QTest>
 #include <QToolBar>
 #include <QToolButton>
+#include <cstdlib>
 #include <sstream>
 
 #include "app/plots/learning_curve.h"
@@ -159,6 +160,30 @@ class RunDirectoryTest : public QObject {
     csv.close();
     QVERIFY(w_->plotRunDirectory(cli).contains("episodes.csv:2: return 'nan' is not a number"));
     QCOMPARE(w_->plot()->pointCount(run), 12);  // a refused file adds nothing
+  }
+
+  void aSweepOpensAsItsConditionsMeansWithBands() {
+    const QString file = tmp_->path() + "/chain.sweep.json";
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QString(R"({"skygraph_sweep": 1, "name": "chain", "episodes": 20, "seeds": [1, 2],
+      "conditions": [{"id": "slip", "graph": "%1"}, {"id": "noslip", "graph": "%1",
+                      "set": {"slip": 0}}]})")
+                .arg(QString(SKYGRAPH_SOURCE_DIR) + "/graphs/tutorial/chain_walk.json")
+                .toUtf8());
+    f.close();
+    const QString out = tmp_->path() + "/sweep";
+    const QString cmd = QString("'%1' sweep '%2' --out '%3' > /dev/null 2>&1")
+                            .arg(SKYGRAPH_RUN_BINARY, file, out);
+    QCOMPARE(std::system(cmd.toUtf8().constData()), 0);
+    QCOMPARE(w_->openSweep(out), QString());
+    for (const char* run : {"slip seed 1", "slip seed 2", "noslip seed 1", "noslip seed 2"}) {
+      const int i = w_->plot()->findRun(run);
+      QVERIFY2(i >= 0, run);
+      QCOMPARE(w_->plot()->pointCount(i), 20);
+    }
+    QCOMPARE(w_->plot()->aggregate(), LearningCurvePlot::Aggregate::MeanStderr);
+    QVERIFY(w_->openSweep(tmp_->path()).contains("has no sweep.json"));
   }
 
   void withRecordingOffARunWritesNothing() {
