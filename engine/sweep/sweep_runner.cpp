@@ -329,7 +329,8 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
         last_status = steady::now();
         status(false);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      // Short: a run of a few milliseconds must not wait long for the next to start.
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
     auto it = std::find_if(running.begin(), running.end(), [&](const Run& r) { return r.pid == pid; });

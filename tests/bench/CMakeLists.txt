@@ -28,3 +28,9 @@ add_executable(bench_startup bench_startup.cpp)
 target_compile_definitions(bench_startup PRIVATE
   SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
 add_dependencies(bench_startup skygraph-run)
+
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE skygraph_nodes)
+target_compile_definitions(bench_sweep PRIVATE
+  SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
+add_dependencies(bench_sweep skygraph-run)

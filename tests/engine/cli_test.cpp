@@ -86,11 +86,7 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
     ASSERT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(test::interruptAndWait(pid), 130);
   const long rows = static_cast<long>(test::returns(run).size());
   EXPECT_TRUE(fs::exists(run / "checkpoints" /
                          ("episode-" + std::string(8 - std::to_string(rows).size(), '0') +

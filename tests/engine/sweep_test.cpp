@@ -151,11 +151,7 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
          (test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size() < 2000 ||
           test::readText(out / "alpha-0.05" / "seed-2" / "episodes.csv").size() < 2000))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(test::interruptAndWait(pid), 130);
   EXPECT_FALSE(fs::exists(out / "alpha-0.05" / "seed-3" / "run.json")) << "no run starts after Ctrl-C";
   // A whole run writes about 6.6 MB.
   EXPECT_LT(test::readText(out / "alpha-0.05" / "seed-1" / "episodes.csv").size(), 3300000u)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 
 #include <cctype>
@@ -48,6 +49,14 @@ inline CliResult runCli(const std::vector<std::string>& args,
   r.err = readText(dir / "err");
   std::filesystem::remove_all(dir);
   return r;
+}
+
+// Ctrl-C to a process started by the test, then its exit code (-1 when it did not exit).
+inline int interruptAndWait(pid_t pid) {
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace skygraph::test
