@@ -74,6 +74,8 @@ QString RunController::load(LoadResult r, const QString& label, std::uint64_t se
   name_ = r.name;
   seed_ = seed;
   begun_ = false;
+  // The folder as set now: the engine thread reads it, the menu may change it meanwhile.
+  run_record_base_ = record_base_.toStdString();
   listener_ = std::make_unique<Forwarder>(
       [this](QString text) { deliver([this, text] { Q_EMIT graphEvent(text); }); });
   graph_->addListener(listener_.get());
@@ -292,13 +294,13 @@ void RunController::beginRun() {
   run_wall_start_ = now();
   // As `skygraph-run run` starts (seeded, then reset, with the run directory set), so the app's
   // run of a graph and seed has the episodes of the headless run of the same graph and seed.
-  if (!record_base_.isEmpty()) {
+  if (!run_record_base_.empty()) {
     const std::filesystem::path source = label_.toStdString();
     const std::string stem = label_ == "untitled" ? std::string("untitled") : source.stem().string();
     std::string error;
     std::unique_ptr<RunDirectory> dir;
     for (int attempt = 0; attempt < 8 && !dir; ++attempt) {
-      const std::filesystem::path p = defaultRunDir(record_base_.toStdString(), stem);
+      const std::filesystem::path p = defaultRunDir(run_record_base_, stem);
       dir = RunDirectory::forNewRun(p, error);
       // Another window took the same name in the same second: the next name is free.
       if (!dir && !std::filesystem::exists(p / "run.lock")) break;

@@ -109,6 +109,7 @@ class RunController : public QObject {
   std::uint64_t seed_ = 1;
   bool begun_ = false;   // beginRun() ran for this load
   QString record_base_;
+  std::string run_record_base_;  // record_base_ when the run was loaded
   std::unique_ptr<RunRecorder> recorder_;  // engine thread only while the thread runs
   double last_checkpoint_wall_ = 0;
   double checkpoint_cost_ = 0;
