@@ -409,12 +409,12 @@ void LearningCurvePlot::updateLegendNames() {
   } else {
     const QString spread = aggregate_ == Aggregate::MeanStderr ? tr("s.e.") : tr("std");
     for (const Group& g : groups_) {
-      if (std::none_of(g.runs.begin(), g.runs.end(), [&](int i) {
-            return !runs_[static_cast<std::size_t>(i)].points.empty();
-          }))
-        continue;
-      g.mean->setName(g.runs.size() > 1 ? tr("%1 (mean ± %2, %3 runs)").arg(g.name, spread).arg(g.runs.size())
-                                        : g.name);
+      const auto with_points = std::count_if(g.runs.begin(), g.runs.end(), [&](int i) {
+        return !runs_[static_cast<std::size_t>(i)].points.empty();
+      });
+      if (with_points == 0) continue;
+      g.mean->setName(with_points > 1 ? tr("%1 (mean ± %2, %3 runs)").arg(g.name, spread).arg(with_points)
+                                      : g.name);
       g.mean->addToLegend();
     }
   }
