@@ -16,6 +16,7 @@ add_library(skygraph_engine
   run/atomic_file.cpp
   run/checkpoint.cpp
   run/run_directory.cpp
+  run/episodes_csv.cpp
   run/run_recorder.cpp
   run/runner.cpp
   run/core_nodes.cpp

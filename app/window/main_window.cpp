@@ -41,7 +41,6 @@
 #include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
-#include "app/plots/run_csv.h"
 #include "app/robot/robot_sampler.h"
 #include "app/robot/robot_view.h"
 #include "app/run/maze_sampler.h"
@@ -49,6 +48,7 @@
 #include "app/window/composite_editor.h"
 #include "app/window/start_page.h"
 #include "engine/run/atomic_file.h"
+#include "engine/run/episodes_csv.h"
 
 namespace skygraph::app {
 
@@ -520,7 +520,8 @@ void MainWindow::buildActions() {
 
 QString MainWindow::plotRunDirectory(const QString& dir) {
   std::vector<EpisodeRow> rows;
-  if (const QString err = readEpisodesCsv(dir, rows); !err.isEmpty()) return err;
+  if (const std::string err = readEpisodesCsv(dir.toStdString(), rows); !err.empty())
+    return QString::fromStdString(err);
   const QString name = QFileInfo(dir).fileName();
   QString label = name;
   for (int k = 2; plot_->findRun(label) >= 0; ++k) label = QString("%1 (%2)").arg(name).arg(k);
@@ -546,7 +547,7 @@ QString MainWindow::openSweep(const QString& dir) {
     for (const Json& seed : held["plan"]["seeds"]) {
       const QString run = QString("%1/%2/seed-%3").arg(dir, id).arg(seed.dump().c_str());
       std::vector<EpisodeRow> rows;
-      if (!readEpisodesCsv(run, rows).isEmpty() || rows.empty()) continue;  // not started yet
+      if (!readEpisodesCsv(run.toStdString(), rows).empty() || rows.empty()) continue;  // not begun
       const int i = plot_->addRun(QString("%1 seed %2").arg(id).arg(seed.dump().c_str()), id);
       for (const EpisodeRow& r : rows) plot_->appendEpisode(i, r.episode, r.steps, r.wall_time, r.ret);
       ++runs;

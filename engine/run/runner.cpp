@@ -1,19 +1,14 @@
 #include "engine/run/runner.h"
 
-#include <unistd.h>
-
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <sstream>
-#include <tuple>
 
 #include "engine/core/graph.h"
 #include "engine/core/run_failure.h"
@@ -29,6 +24,15 @@ namespace skygraph {
 
 const char* skygraphVersion() { return "0.1.0"; }
 
+std::string hoursMinutesSeconds(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  std::ostringstream os;
+  os << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":"
+     << std::setw(2) << std::setfill('0') << t % 60;
+  return os.str();
+}
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -40,15 +44,6 @@ void onSignal(int) {
   if (g_interrupts.fetch_add(1) >= 1) {
     if (EpisodeLoop* l = g_loop.load()) l->requestStop();
   }
-}
-
-std::string duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  std::ostringstream os;
-  os << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":"
-     << std::setw(2) << std::setfill('0') << t % 60;
-  return os.str();
 }
 
 // Builds the graph a checkpoint recorded, structure changes made during the run included.
@@ -189,7 +184,7 @@ struct Session {
             out << "\r  episode " << done << "/" << target << "  return " << std::setprecision(4)
                 << last_return << "  " << std::fixed << std::setprecision(rate < 100 ? 1 : 0)
                 << rate << std::defaultfloat << " episodes/s  ETA "
-                << duration((target - done) / rate) << "   " << std::flush;
+                << hoursMinutesSeconds((target - done) / rate) << "   " << std::flush;
           }
         }
       }

@@ -41,6 +41,9 @@ int startRun(const RunOptions& options, const NodeRegistry& registry, std::ostre
 int resumeRun(const std::filesystem::path& dir, std::optional<long> episodes, bool progress,
               const NodeRegistry& registry, std::ostream& out, std::ostream& err);
 
+// H:MM:SS, for the ETA of a progress line; "?" when not known.
+std::string hoursMinutesSeconds(double seconds);
+
 // The version written into run.json and printed by `skygraph-run --version`.
 const char* skygraphVersion();
 

@@ -203,7 +203,9 @@ void readClaims(Reader& r, const Json& list, Sweep& s) {
     if (!r.text(c, at, "text", claim.text, true) || !r.text(c, at, "thesis", claim.thesis, true) ||
         !r.text(c, at, "condition", claim.condition, true))
       continue;
+    // Exactly one of the four comparisons, with a value of its kind.
     int kinds = 0;
+    bool ok = true;
     for (const auto& [key, kind] : {std::pair{"above", SweepClaim::Kind::Above},
                                     {"below", SweepClaim::Kind::Below},
                                     {"at_least", SweepClaim::Kind::AtLeast},
@@ -220,19 +222,21 @@ void readClaims(Reader& r, const Json& list, Sweep& s) {
       } else {
         r.problem(at + "/" + key, std::string("\"") + key + "\" takes " +
                                       (compare ? "a condition id" : "a number"));
-        kinds = -10;
+        ok = false;
       }
     }
-    if (kinds == 0) r.problem(at, "a claim says one of \"above\", \"below\", \"at_least\", \"at_most\"");
-    if (kinds > 1) r.problem(at, "a claim says only one of \"above\", \"below\", \"at_least\", \"at_most\"");
-    if (kinds != 1) continue;
+    if (kinds != 1) {
+      r.problem(at, std::string("a claim says ") + (kinds ? "only " : "") +
+                        "one of \"above\", \"below\", \"at_least\", \"at_most\"");
+      continue;
+    }
     for (const std::string& id : {claim.condition, claim.other})
       if (!id.empty() && !ids.count(id)) {
         r.problem(at, "no condition '" + id + "' in this sweep");
-        kinds = 0;
+        ok = false;
       }
     const Json* eps = r.member(c, at, "episodes", true);
-    if (kinds != 1 || !eps || !r.range(*eps, at + "/episodes", s.episodes, claim.first, claim.last))
+    if (!ok || !eps || !r.range(*eps, at + "/episodes", s.episodes, claim.first, claim.last))
       continue;
     s.claims.push_back(std::move(claim));
   }

@@ -21,6 +21,7 @@
 
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
+#include "engine/run/runner.h"
 
 namespace skygraph {
 
@@ -54,12 +55,19 @@ long newestCheckpoint(const fs::path& dir) {
   return best;
 }
 
-// Rows written so far (for the progress line; a checkpoint may count fewer).
+// Rows written so far (for the progress line; a checkpoint may count fewer): the last row's
+// episode + 1, read from the file's tail, once a second for each run that goes on.
 long rowsWritten(const fs::path& dir) {
-  std::ifstream in(dir / "episodes.csv");
-  long lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return std::max(0L, lines - 1);
+  std::ifstream in(dir / "episodes.csv", std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (size <= 0) return 0;
+  const std::streamoff from = std::max<std::streamoff>(0, size - 256);
+  std::string tail(static_cast<size_t>(size - from), '\0');
+  in.seekg(from);
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  if (!tail.empty() && tail.back() == '\n') tail.pop_back();
+  const std::string last = tail.substr(tail.rfind('\n') + 1);
+  return std::isdigit(static_cast<unsigned char>(last[0])) ? std::atol(last.c_str()) + 1 : 0;
 }
 
 std::vector<std::string> arguments(const Run& r, const Sweep& s) {
@@ -106,15 +114,6 @@ std::string lastLine(const fs::path& log) {
   while (std::getline(in, line))
     if (!line.empty() && line.rfind("  ", 0) != 0) last = line;
   return last;
-}
-
-std::string clock(double s) {
-  if (!(s >= 0) || s > 1e8) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  std::ostringstream os;
-  os << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":"
-     << std::setw(2) << std::setfill('0') << t % 60;
-  return os.str();
 }
 
 // Takes `dir` for this sweep: empty or new, or holding this same sweep; refused while another
@@ -301,7 +300,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
     if (o.progress)
       out << "\r  runs " << done << "/" << total << "  running " << running.size() << "  "
           << std::fixed << std::setprecision(1) << rate << std::defaultfloat << " episodes/s  ETA "
-          << clock(eta) << "   " << (final ? "\n" : "") << std::flush;
+          << hoursMinutesSeconds(eta) << "   " << (final ? "\n" : "") << std::flush;
   };
 
   while (next < pending.size() || !running.empty()) {

@@ -10,6 +10,7 @@
 
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
+#include "engine/run/episodes_csv.h"
 #include "engine/run/run_recorder.h"
 #include "engine/sweep/sweep_file.h"
 
@@ -38,21 +39,6 @@ std::vector<double> lowPass(const std::vector<double>& x, double time_constant) 
 }
 
 namespace {
-
-// The return column of a run's episodes.csv, in episode order.
-std::vector<double> returns(const fs::path& run) {
-  std::vector<double> r;
-  std::ifstream in(run / "episodes.csv");
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    const auto a = line.find(',');
-    const auto b = line.find(',', a + 1);
-    if (a == std::string::npos || b == std::string::npos) break;
-    r.push_back(std::strtod(line.c_str() + a + 1, nullptr));
-  }
-  return r;
-}
 
 struct Stat {
   double mean = 0, sd = 0, se = 0, half = 0;  // half: of the 95% interval
@@ -133,7 +119,7 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
     auto& seeds = by_condition[c.id];
     Json absent = Json::array();
     for (std::uint64_t seed : s.seeds) {
-      std::vector<double> r = returns(runPath(dir, c, seed));
+      std::vector<double> r = episodeReturns(runPath(dir, c, seed));
       if (static_cast<long>(r.size()) < s.episodes) absent.push_back(seed);
       if (!r.empty()) seeds.push_back(std::move(r));
     }
@@ -185,7 +171,7 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
       case SweepClaim::Kind::Below:
         b = windowStat(by_condition[c.other], c.first, c.last);
         holds = a.n && b.n && (c.kind == SweepClaim::Kind::Above ? a.mean > b.mean : a.mean < b.mean);
-        numbers += (c.kind == SweepClaim::Kind::Above ? " vs " : " vs ") + c.other + " " +
+        numbers += " vs " + c.other + " " +
                    num(b.mean) + " ± " + num(b.half) + " (" + std::to_string(b.n) + " seeds)";
         break;
       case SweepClaim::Kind::AtLeast: holds = a.n && a.mean >= c.value; numbers += " vs bound " + num(c.value); break;

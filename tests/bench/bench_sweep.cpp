@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "engine/run/episodes_csv.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
 #include "nodes/register_all.h"
@@ -57,10 +58,9 @@ double sweep(const fs::path& file, const fs::path& out, int jobs, const NodeRegi
 
 // The wall time the run itself took: the last row's wall_time.
 double runTime(const fs::path& run) {
-  std::ifstream in(run / "episodes.csv");
-  std::string line, last;
-  while (std::getline(in, line)) last = line;
-  return std::strtod(last.c_str() + last.rfind(',') + 1, nullptr);
+  std::vector<EpisodeRow> rows;
+  readEpisodesCsv(run, rows);
+  return rows.empty() ? 0 : rows.back().wall_time;
 }
 
 }  // namespace

@@ -168,7 +168,7 @@ TEST(Checkpoint, AnEpisodeCutShortIsNotLearnedFromNorCountedAndRunsAgainOnResume
   EXPECT_NE(err.find("interrupted after episode 17 of 40 (the episode in progress was cut short"),
             std::string::npos)
       << err;
-  EXPECT_EQ(test::returns(dir / "part").size(), 17u);
+  EXPECT_EQ(episodeReturns(dir / "part").size(), 17u);
   EXPECT_TRUE(fs::exists(dir / "part" / ck(17)));
   std::ostringstream os, es;
   ASSERT_EQ(resumeRun(dir / "part", std::nullopt, false, reg, os, es), kExitOk) << es.str();

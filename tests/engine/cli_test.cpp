@@ -64,7 +64,7 @@ TEST(Cli, ValidateRunResumeOnTheShippedGraph) {
   EXPECT_NE(r.out.find("done: 30 episodes"), std::string::npos);
   auto res = runCli({"resume", run.string(), "--episodes", "50"});
   ASSERT_EQ(res.code, 0) << res.err;
-  EXPECT_EQ(test::returns(run).size(), 50u);
+  EXPECT_EQ(episodeReturns(run).size(), 50u);
 }
 
 TEST(Cli, SigintWritesACheckpointAndExits130) {
@@ -87,7 +87,7 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(test::interruptAndWait(pid), 130);
-  const long rows = static_cast<long>(test::returns(run).size());
+  const long rows = static_cast<long>(episodeReturns(run).size());
   EXPECT_TRUE(fs::exists(run / "checkpoints" /
                          ("episode-" + std::string(8 - std::to_string(rows).size(), '0') +
                           std::to_string(rows) + ".json")))
@@ -95,7 +95,7 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
   // Resuming continues where it stopped.
   auto res = runCli({"resume", run.string(), "--episodes", std::to_string(rows + 10)});
   EXPECT_EQ(res.code, 0) << res.err;
-  EXPECT_EQ(static_cast<long>(test::returns(run).size()), rows + 10);
+  EXPECT_EQ(static_cast<long>(episodeReturns(run).size()), rows + 10);
 }
 
 TEST(Cli, TwoRunsStartedAtOnceOnTheSameOutOneIsRefused) {
@@ -130,7 +130,7 @@ TEST(Cli, TwoRunsStartedAtOnceOnTheSameOutOneIsRefused) {
               refused.find("already holds a run") != std::string::npos)
       << refused;
   // Its rows are those of one run alone.
-  EXPECT_EQ(test::returns(run).size(), 3000u);
+  EXPECT_EQ(episodeReturns(run).size(), 3000u);
 }
 
 TEST(Cli, HelpAndVersion) {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <thread>
 
+#include "engine/run/episodes_csv.h"
 #include "engine/sweep/sweep_summary.h"
 #include "tests/support/cli.h"
 
@@ -48,13 +49,7 @@ fs::path writeFile(const fs::path& dir, const std::string& name, const std::stri
   return dir / name;
 }
 
-// Every column of episodes.csv but wall_time.
-std::vector<std::string> rows(const fs::path& run) {
-  std::vector<std::string> out;
-  std::ifstream in(run / "episodes.csv");
-  for (std::string line; std::getline(in, line);) out.push_back(line.substr(0, line.rfind(',')));
-  return out;
-}
+using test::csvWithoutWallTime;
 
 TEST(Sweep, BadFilesAreRefusedNamingFileLineAndColumn) {
   const fs::path dir = test::freshDir("sweep-bad");
@@ -112,8 +107,8 @@ TEST(Sweep, EachRunEqualsSkygraphRunWhateverTheNumberOfJobs) {
                     0);
         }
         const fs::path run = out / cond / (std::string("seed-") + seed);
-        EXPECT_EQ(rows(run).size(), 31u) << run;
-        EXPECT_EQ(rows(run), rows(solo)) << run;
+        EXPECT_EQ(episodeReturns(run).size(), 30u) << run;
+        EXPECT_EQ(csvWithoutWallTime(run), csvWithoutWallTime(solo)) << run;
       }
     const Json status = Json::parse(test::readText(out / "status.json"));
     EXPECT_EQ(status["runs_done"], 9);
@@ -122,11 +117,11 @@ TEST(Sweep, EachRunEqualsSkygraphRunWhateverTheNumberOfJobs) {
   }
   // Run again: nothing to do, nothing changed.
   const fs::path out = dir / "jobs2";
-  const auto before = rows(out / "noslip" / "seed-2");
+  const auto before = csvWithoutWallTime(out / "noslip" / "seed-2");
   auto again = runCli({"sweep", file.string(), "--out", out.string()});
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("9 done already"), std::string::npos) << again.out;
-  EXPECT_EQ(rows(out / "noslip" / "seed-2"), before);
+  EXPECT_EQ(csvWithoutWallTime(out / "noslip" / "seed-2"), before);
 }
 
 TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
@@ -163,7 +158,7 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
                     "--out", solo.string()})
                 .code,
             0);
-  EXPECT_EQ(rows(out / "alpha-0.05" / "seed-1"), rows(solo));
+  EXPECT_EQ(csvWithoutWallTime(out / "alpha-0.05" / "seed-1"), csvWithoutWallTime(solo));
 }
 
 TEST(Sweep, ADirectoryOfAnotherSweepOrInUseIsRefusedAndLeftAsItWas) {
@@ -208,7 +203,7 @@ TEST(Sweep, AFailingRunIsReportedAndTheOthersRun) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("run broken seed 1 failed (exit 3: error: episode"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("module 'learner'"), std::string::npos) << r.err;
-  for (const char* seed : {"seed-1", "seed-2"}) EXPECT_EQ(rows(out / "fine" / seed).size(), 51u);
+  for (const char* seed : {"seed-1", "seed-2"}) EXPECT_EQ(episodeReturns(out / "fine" / seed).size(), 50u);
   const Json failures = Json::parse(test::readText(out / "failures.json"));
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_EQ(failures[0]["condition"], "broken");
@@ -312,8 +307,8 @@ TEST(Sweep, TheSlurmScriptsTasksGiveTheLocalSweepsRuns) {
   ASSERT_EQ(runCli({"sweep", file.string(), "--jobs", "2", "--out", local.string()}).code, 0);
   for (const char* cond : {"alpha-0.05", "alpha-0.2", "noslip"})
     for (const char* seed : {"seed-1", "seed-2", "seed-3"}) {
-      EXPECT_EQ(rows(out / cond / seed).size(), 31u) << cond << seed;
-      EXPECT_EQ(rows(out / cond / seed), rows(local / cond / seed)) << cond << seed;
+      EXPECT_EQ(episodeReturns(out / cond / seed).size(), 30u) << cond << seed;
+      EXPECT_EQ(csvWithoutWallTime(out / cond / seed), csvWithoutWallTime(local / cond / seed)) << cond << seed;
     }
   EXPECT_EQ(runCli({"summarize", out.string()}).code, 0);
 }

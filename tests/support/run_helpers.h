@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/run/episodes_csv.h"
 #include "engine/run/runner.h"
 #include "tests/support/test_registry.h"
 
@@ -38,18 +39,6 @@ inline std::string csvWithoutWallTime(const std::filesystem::path& run_dir) {
   std::string line, out;
   while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
-}
-
-inline std::vector<double> returns(const std::filesystem::path& run_dir) {
-  std::istringstream in(readText(run_dir / "episodes.csv"));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> r;
-  while (std::getline(in, line)) {
-    const auto a = line.find(',');
-    r.push_back(std::stod(line.substr(a + 1, line.find(',', a + 1) - a - 1)));
-  }
-  return r;
 }
 
 inline double mean(const std::vector<double>& v, size_t from, size_t to) {

@@ -17,9 +17,11 @@
 
 #include "app/plots/learning_curve.h"
 #include "app/window/main_window.h"
+#include "engine/run/episodes_csv.h"
 #include "engine/run/runner.h"
 #include "nodes/register_all.h"
 #include "tests/support/app_window.h"
+#include "tests/support/run_helpers.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -27,17 +29,11 @@ using namespace skygraph::app;
 namespace {
 
 // episodes.csv without its wall_time column, the one thing two runs may not share.
-QStringList rowsWithoutWallTime(const QString& dir) {
-  QFile f(dir + "/episodes.csv");
-  if (!f.open(QIODevice::ReadOnly)) return {"cannot read " + f.fileName()};
-  QStringList rows;
-  for (const QByteArray& line : f.readAll().split('\n')) {
-    if (line.isEmpty()) continue;
-    QStringList cols = QString::fromUtf8(line).split(',');
-    cols.removeLast();
-    rows << cols.join(',');
-  }
-  return rows;
+QString rowsWithoutWallTime(const QString& dir) {
+  return QString::fromStdString(test::csvWithoutWallTime(dir.toStdString()));
+}
+int episodesIn(const QString& dir) {
+  return static_cast<int>(episodeReturns(dir.toStdString()).size());
 }
 
 }  // namespace
@@ -113,8 +109,8 @@ class RunDirectoryTest : public QObject {
     for (const char* f : {"graph.json", "run.json", "episodes.csv", "events.jsonl",
                           "checkpoints/episode-00000030.json"})
       QVERIFY2(QFile::exists(dir + "/" + f), f);
-    const QStringList app_rows = rowsWithoutWallTime(dir);
-    QCOMPARE(app_rows.size(), 31);  // the header and 30 episodes
+    const QString app_rows = rowsWithoutWallTime(dir);
+    QCOMPARE(episodesIn(dir), 30);
     const QString cli = headless(30, 3);
     QVERIFY2(QFileInfo(cli).isDir(), qPrintable(cli));
     QCOMPARE(app_rows, rowsWithoutWallTime(cli));
@@ -134,7 +130,7 @@ class RunDirectoryTest : public QObject {
     QTRY_COMPARE(w_->runner()->state(), RunController::State::Idle);
     const QString dir = w_->lastRunDirectory();
     QVERIFY(QFile::exists(dir + "/checkpoints/episode-00000006.json"));
-    QCOMPARE(rowsWithoutWallTime(dir).size(), 7);
+    QCOMPARE(episodesIn(dir), 6);
     std::ostringstream out, err;
     QCOMPARE(resumeRun(dir.toStdString(), std::nullopt, false, registry_, out, err), int(kExitOk));
     QCOMPARE(rowsWithoutWallTime(dir), rowsWithoutWallTime(headless(25, 2)));

@@ -75,7 +75,7 @@ TEST(TabularQ, TutorialGraphLearnsToWalkRight) {
     o.seed = seed;
     auto run = test::runGraph(o);
     ASSERT_EQ(run.code, kExitOk) << run.err;
-    const auto ret = test::returns(dir);
+    const auto ret = episodeReturns(dir);
     ASSERT_EQ(ret.size(), 200u);
     early += test::mean(ret, 0, 10) / 5;
     late += test::mean(ret, 150, 200) / 5;
