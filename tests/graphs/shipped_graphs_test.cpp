@@ -3,21 +3,14 @@
 
 #include "engine/file/graph_file.h"
 #include "tests/support/run_helpers.h"
+#include "tests/support/shipped_graphs.h"
 
 namespace skygraph {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> shippedGraphs() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(test::sourceDir() / "graphs"))
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "lib" &&
-        e.path().parent_path().filename() != "bfs" && e.path().parent_path().filename() != "sweeps")
-      files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
+std::vector<fs::path> shippedGraphs() { return test::shippedGraphFiles(); }
 
 class ShippedGraph : public ::testing::TestWithParam<fs::path> {};
 

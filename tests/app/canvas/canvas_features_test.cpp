@@ -5,7 +5,6 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QDir>
-#include <QDirIterator>
 #include <QFile>
 #include <QHash>
 #include <QInputDialog>
@@ -35,6 +34,7 @@
 #include "app/document/graph_document.h"
 #include "nodes/register_all.h"
 #include "tests/support/canvas_fixture.h"
+#include "tests/support/shipped_graphs.h"
 
 namespace skygraph::app {
 
@@ -126,14 +126,10 @@ void CanvasFeaturesTest::loadGraph(const QString& relative) {
 }
 
 QStringList CanvasFeaturesTest::shippedGraphs() {
-  QStringList out;
-  QDirIterator it(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs"), {"*.json"}, QDir::Files,
-                  QDirIterator::Subdirectories);
-  while (it.hasNext()) {
-    const QString f = it.next().mid(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/").size());
-    if (!f.startsWith("sweeps/")) out << f;  // sweep files are no graphs
-  }
-  out.sort();
+  QStringList out;  // relative to graphs/
+  const std::filesystem::path graphs = std::filesystem::path(SKYGRAPH_SOURCE_DIR) / "graphs";
+  for (const auto& f : test::shippedGraphFiles())
+    out << QString::fromStdString(f.lexically_relative(graphs).string());
   return out;
 }
 

@@ -10,7 +10,6 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QCommandLineParser>
-#include <QDirIterator>
 #include <QGraphicsItem>
 #include <QLineEdit>
 #include <QSet>
@@ -30,6 +29,7 @@
 #include "app/window/composite_editor.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "tests/support/shipped_graphs.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -412,13 +412,7 @@ QString Monkey::check() const {
 
 QStringList shippedGraphs() {
   QStringList out;
-  QDirIterator it(QString(SKYGRAPH_SOURCE_DIR) + "/graphs", {"*.json"}, QDir::Files,
-                  QDirIterator::Subdirectories);
-  while (it.hasNext()) {
-    const QString f = it.next();
-    if (!f.contains("/bfs/") && !f.contains("/sweeps/")) out << f;  // BF and sweep files are no graphs
-  }
-  out.sort();
+  for (const auto& f : test::shippedGraphFiles()) out << QString::fromStdString(f.string());
   return out;
 }
 
