@@ -17,6 +17,7 @@
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
+#include "engine/sweep/sweep_worker.h"
 #include "engine/sweep/sweep_summary.h"
 #include "nodes/register_all.h"
 #include "sims/render/render_run.h"
@@ -43,8 +44,8 @@ const char* kUsage =
     "      T seconds on instead of frames spread over the episode.\n"
     "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
     "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
-    "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), N processes at\n"
-    "      a time (default: one per core). The same command again skips finished runs and\n"
+    "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), in N worker\n"
+    "      processes (default: one per core), each handed one run at a time. The same command again skips finished runs and\n"
     "      resumes the others; DIR/status.json tells how far it is. --slurm-script writes\n"
     "      DIR/sweep.sbatch, a Slurm array job of one task per run; --task K runs run K only.\n"
     "  skygraph-run summarize DIR\n"
@@ -55,6 +56,8 @@ const char* kUsage =
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
     "      Lists the node types with their ports and parameters.\n"
+    "  skygraph-run worker\n"
+    "      What a sweep runs its runs in: reads runs from stdin, answers their exit codes.\n"
     "  skygraph-run --version | --help\n"
     "      --max-modules: the most modules a graph may have once composites are expanded\n"
     "      (default 1000000).\n"
@@ -219,6 +222,37 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
   return {};
 }
 
+// `run GRAPH ...` or `resume DIR ...` (`all`: the arguments after the program's name).
+int runOrResume(const std::vector<std::string>& all, const NodeRegistry& registry, bool progress,
+                std::ostream& out, std::ostream& err) {
+  Args args;
+  const std::vector<std::string> rest(all.begin() + 1, all.end());
+  if (all.front() == "resume") {
+    if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);
+    if (args.positional.size() != 1) return usage("resume needs exactly one run DIR");
+    return resumeRun(args.positional[0], args.episodes, progress, registry, out, err);
+  }
+  if (auto e = parseArgs(rest,
+                         {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
+                          "--keep-checkpoints", "--max-modules"},
+                         args);
+      !e.empty())
+    return usage(e);
+  if (args.positional.size() != 1) return usage("run needs exactly one GRAPH file");
+  RunOptions o;
+  o.graph_file = args.positional[0];
+  o.episodes = args.episodes;
+  o.seed = args.seed;
+  o.out_dir = args.out;
+  o.sets = args.sets;
+  o.checkpoint_every = args.checkpoint_every;
+  o.keep_checkpoints = static_cast<int>(args.keep_checkpoints);
+  o.max_modules = args.max_modules;
+  o.progress = progress;
+  o.arguments = all;
+  return startRun(o, registry, out, err);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,27 +299,21 @@ int main(int argc, char** argv) {
               << r.graph->links().size() << " links)\n";
     return kExitOk;
   }
-  if (cmd == "run") {
-    if (auto e = parseArgs(rest,
-                           {"--episodes", "--seed", "--out", "--set", "--checkpoint-every",
-                            "--keep-checkpoints", "--max-modules"},
-                           args);
-        !e.empty())
-      return usage(e);
-    if (args.positional.size() != 1) return usage("run needs exactly one GRAPH file");
-    RunOptions o;
-    o.graph_file = args.positional[0];
-    o.episodes = args.episodes;
-    o.seed = args.seed;
-    o.out_dir = args.out;
-    o.sets = args.sets;
-    o.checkpoint_every = args.checkpoint_every;
-    o.keep_checkpoints = static_cast<int>(args.keep_checkpoints);
-    o.max_modules = args.max_modules;
-    o.progress = isatty(STDOUT_FILENO);
-    o.arguments = all;
+  if (cmd == "run" || cmd == "resume") {
     installInterruptHandlers();
-    return startRun(o, registry, std::cout, std::cerr);
+    return runOrResume(all, registry, isatty(STDOUT_FILENO), std::cout, std::cerr);
+  }
+  if (cmd == "worker") {
+    if (!rest.empty()) return usage("worker takes no arguments");
+    // The runs of a sweep (engine/sweep/sweep_worker.h), handed over stdin one at a time.
+    installInterruptHandlers();
+    return serveSweepWorker(STDIN_FILENO, STDOUT_FILENO,
+                            [&](const std::vector<std::string>& a, std::ostream& out,
+                                std::ostream& err) {
+                              const int code = runOrResume(a, registry, false, out, err);
+                              clearInterrupt();
+                              return code;
+                            });
   }
   if (cmd == "render") {
     const std::vector<std::string> options = {"--episodes", "--draw", "--fps", "--frames",
@@ -328,13 +356,6 @@ int main(int argc, char** argv) {
     if (auto e = parseArgs(rest, {}, args); !e.empty()) return usage(e);
     if (args.positional.size() != 1) return usage("summarize needs exactly one sweep DIR");
     return summarizeSweep(args.positional[0], std::cout, std::cerr);
-  }
-  if (cmd == "resume") {
-    if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);
-    if (args.positional.size() != 1) return usage("resume needs exactly one run DIR");
-    installInterruptHandlers();
-    return resumeRun(args.positional[0], args.episodes, isatty(STDOUT_FILENO), registry, std::cout,
-                     std::cerr);
   }
   return usage("unknown command '" + escapeControl(cmd) + "'");
 }

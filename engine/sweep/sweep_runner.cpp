@@ -1,6 +1,7 @@
 #include "engine/sweep/sweep_runner.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -22,6 +23,7 @@
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
 #include "engine/run/runner.h"
+#include "engine/sweep/sweep_worker.h"
 
 namespace skygraph {
 
@@ -40,7 +42,6 @@ struct Run {
   const SweepCondition* condition = nullptr;
   std::uint64_t seed = 0;
   fs::path dir;
-  pid_t pid = -1;
 };
 
 // The episodes_done of the run's newest checkpoint, or -1 when it has none.
@@ -83,29 +84,6 @@ std::vector<std::string> arguments(const Run& r, const Sweep& s) {
     a.push_back(k + "=" + v);
   }
   return a;
-}
-
-// The run's own process, its stderr appended to `log` (many runs at once would mix on the
-// terminal).
-pid_t spawn(const fs::path& binary, const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all = {"skygraph-run"};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  const int null = ::open("/dev/null", O_RDWR);
-  const int err = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (null >= 0) {
-    dup2(null, 0);
-    dup2(null, 1);
-  }
-  if (err >= 0) dup2(err, 2);
-  execv(binary.c_str(), argv.data());
-  const char msg[] = "error: cannot start skygraph-run\n";
-  (void)!write(2, msg, sizeof msg - 1);
-  _exit(127);
 }
 
 std::string lastLine(const fs::path& log) {
@@ -268,6 +246,10 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  // A worker that died is found by its pipe's end, not by a write that kills the sweep.
+  struct sigaction ignore {}, old_pipe {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &old_pipe);
 
   using steady = std::chrono::steady_clock;
   const auto t0 = steady::now();
@@ -303,55 +285,91 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
           << hoursMinutesSeconds(eta) << "   " << (final ? "\n" : "") << std::flush;
   };
 
-  while (next < pending.size() || !running.empty()) {
+  // Runs go to `jobs` workers, one run each at a time; a worker starts when it gets its first.
+  std::vector<SweepWorker> workers(static_cast<size_t>(jobs));
+  std::vector<size_t> slot(workers.size());  // which of `running` each busy worker runs
+  auto busy = [&] {
+    return std::any_of(workers.begin(), workers.end(), [](const SweepWorker& w) { return w.busy; });
+  };
+  while (next < pending.size() || busy()) {
     const bool stopping = g_stop.load() > 0;
-    while (!stopping && running.size() < static_cast<size_t>(jobs) && next < pending.size()) {
-      Run r = pending[next++];
-      r.pid = spawn(o.run_binary, arguments(r, s), r.dir.string() + ".log");
-      if (r.pid < 0) {
-        err << "error: cannot start a process: " << std::strerror(errno) << "\n";
+    for (size_t i = 0; !stopping && i < workers.size() && next < pending.size(); ++i) {
+      SweepWorker& w = workers[i];
+      if (w.busy) continue;
+      std::string why;
+      if (w.pid() <= 0 && !w.start(o.run_binary, why)) {
+        err << "error: " << why << "\n";
         g_stop.store(1);
         break;
       }
-      running.push_back(std::move(r));
+      const Run& r = pending[next++];
+      if (!w.give(arguments(r, s), r.dir.string() + ".log")) {
+        // It died idle; the run goes back for a new worker.
+        w.stop();
+        --next;
+        continue;
+      }
+      running.push_back(r);
+      slot[i] = running.size() - 1;
     }
     if (stopping && !forwarded) {
       // Each run stops after its current episode with a checkpoint, as on Ctrl-C.
-      for (const Run& r : running) kill(r.pid, SIGINT);
+      for (const SweepWorker& w : workers)
+        if (w.busy) w.interrupt();
       forwarded = true;
     }
-    if (stopping && running.empty()) break;
-    int wstatus = 0;
-    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
-    if (pid <= 0) {
-      if (steady::now() - last_status > std::chrono::seconds(1)) {
-        last_status = steady::now();
-        status(false);
+    if (stopping && !busy()) break;
+    std::vector<pollfd> fds;
+    std::vector<size_t> of;
+    for (size_t i = 0; i < workers.size(); ++i)
+      if (workers[i].busy) {
+        fds.push_back({workers[i].answerFd(), POLLIN, 0});
+        of.push_back(i);
       }
-      // Short: a run of a few milliseconds must not wait long for the next to start.
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      continue;
+    // Answers wake the loop at once; the status is written about once a second meanwhile.
+    if (poll(fds.data(), fds.size(), 1000) <= 0 || steady::now() - last_status > std::chrono::seconds(1)) {
+      last_status = steady::now();
+      status(false);
     }
-    auto it = std::find_if(running.begin(), running.end(), [&](const Run& r) { return r.pid == pid; });
-    if (it == running.end()) continue;
-    const Run r = *it;
-    running.erase(it);
-    const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-    if (code == 0) {
-      ++done;
-      continue;
+    std::vector<size_t> finished;  // indices into `running`, removed below
+    for (size_t k = 0; k < fds.size(); ++k) {
+      if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      SweepWorker& w = workers[of[k]];
+      int code = 0, wstatus = 0;
+      bool dead = false;
+      if (!w.readAnswer(code, dead, wstatus) && !dead) continue;
+      const Run& r = running[slot[of[k]]];
+      finished.push_back(slot[of[k]]);
+      if (!dead && code == 0) {
+        ++done;
+        continue;
+      }
+      // Stopped at a checkpoint; the next sweep resumes it.
+      if (!dead && code == 130 && forwarded) continue;
+      std::string why;
+      if (dead)
+        why = WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
+                                   : "its process ended (exit " +
+                                         std::to_string(WEXITSTATUS(wstatus)) + ") during the run";
+      else
+        why = "exit " + std::to_string(code) + ": " + lastLine(r.dir.string() + ".log");
+      failures.push_back({{"condition", r.condition->id}, {"seed", r.seed}, {"error", why},
+                          {"log", r.dir.string() + ".log"}});
+      err << (o.progress ? "\n" : "") << "run " << r.condition->id << " seed " << r.seed
+          << " failed (" << escapeControl(why) << "); the other runs go on\n";
     }
-    if (code == 130 && forwarded) continue;  // stopped at a checkpoint; the next sweep resumes it
-    const std::string why = WIFSIGNALED(wstatus)
-                                ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
-                                : "exit " + std::to_string(code) + ": " + lastLine(r.dir.string() + ".log");
-    failures.push_back({{"condition", r.condition->id}, {"seed", r.seed}, {"error", why},
-                        {"log", r.dir.string() + ".log"}});
-    err << (o.progress ? "\n" : "") << "run " << r.condition->id << " seed " << r.seed
-        << " failed (" << escapeControl(why) << "); the other runs go on\n";
+    // Forget the finished runs, keeping each busy worker's index into `running` right.
+    std::sort(finished.rbegin(), finished.rend());
+    for (size_t f : finished) {
+      running.erase(running.begin() + static_cast<long>(f));
+      for (size_t i = 0; i < workers.size(); ++i)
+        if (workers[i].busy && slot[i] > f) --slot[i];
+    }
   }
+  for (SweepWorker& w : workers) w.stop();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGPIPE, &old_pipe, nullptr);
   status(true);
   if (o.task < 0) writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
   if (g_stop.load() > 0) {

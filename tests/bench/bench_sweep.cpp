@@ -1,6 +1,6 @@
 // What a sweep costs over running its runs yourself, on this machine:
-//  - 1000 Maze2D runs of 10 episodes (short runs: process start and run-directory files weigh
-//    most) as a sweep with one job, against one process running them back to back;
+//  - 1000 Maze2D runs of 10 episodes (short runs: what the sweep adds to each run weighs most)
+//    as a sweep with one job, against one process running them back to back;
 //  - a humanoid crawl sweep with 1 and 2 jobs (throughput ratio), and the scheduling overhead:
 //    the sweep's wall time against the time its runs took themselves.
 //   build/bin/bench_sweep [--short-runs N] [--humanoid-runs N] [--humanoid-episodes E]

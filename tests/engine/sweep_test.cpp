@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "engine/run/episodes_csv.h"
@@ -159,6 +160,152 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
                 .code,
             0);
   EXPECT_EQ(csvWithoutWallTime(out / "alpha-0.05" / "seed-1"), csvWithoutWallTime(solo));
+}
+
+// The processes whose parent is `pid`, from /proc.
+std::vector<pid_t> childrenOf(pid_t pid) {
+  std::vector<pid_t> kids;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    // "pid (comm) state ppid ...": the command may hold spaces, so read after its ')'.
+    const std::string stat = test::readText(e.path() / "stat");
+    const size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == pid && state != "Z") kids.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return kids;
+}
+
+pid_t startSweepInBackground(const fs::path& file, const fs::path& out, const char* jobs) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(SKYGRAPH_RUN_BINARY, "skygraph-run", "sweep", file.c_str(), "--jobs", jobs, "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// The episodes_done of a run's newest checkpoint, from the names of the checkpoint files
+// (episode-NNNNNNNN.json; not the temporary file of one being written).
+long newestCheckpoint(const fs::path& run) {
+  long best = -1;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(run / "checkpoints", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() == 21 && n.rfind("episode-", 0) == 0 && n.substr(16) == ".json")
+      best = std::max(best, std::atol(n.c_str() + 8));
+  }
+  return best;
+}
+
+void waitForCheckpoint(const fs::path& run, long at_least) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && newestCheckpoint(run) < at_least)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_GE(newestCheckpoint(run), at_least) << "the run did not get that far in a minute";
+}
+
+int exitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string longChainSweep() {
+  return R"({"skygraph_sweep": 1, "name": "chain walk", "episodes": 60000, "seeds": [1, 2],
+    "checkpoint_every": 1000,
+    "conditions": [{"id": "alpha", "graph": ")" + kChain + R"(", "grid": {"alpha": [0.05]}}]})";
+}
+
+fs::path soloRun(const fs::path& dir, int seed) {
+  const fs::path solo = dir / ("solo-" + std::to_string(seed));
+  EXPECT_EQ(runCli({"run", kChain, "--seed", std::to_string(seed), "--episodes", "60000", "--set",
+                    "alpha=0.05", "--out", solo.string()})
+                .code,
+            0);
+  return solo;
+}
+
+// The episode the run's last resume started from (events.jsonl), or -1.
+long resumedFrom(const fs::path& run) {
+  std::istringstream events(test::readText(run / "events.jsonl"));
+  long from = -1;
+  for (std::string line; std::getline(events, line);) {
+    const Json e = Json::parse(line, nullptr, false);
+    if (e.is_object() && e.value("type", "") == "resume") from = e.value("from_episode", -1L);
+  }
+  return from;
+}
+
+TEST(Sweep, AWorkerKilledMidRunLosesOnlyTheEpisodesSinceItsCheckpoint) {
+  const fs::path dir = test::freshDir("sweep-kill-worker");
+  const fs::path file = writeFile(dir, "chain.sweep.json", longChainSweep());
+  const fs::path out = dir / "out";
+  const fs::path run = out / "alpha-0.05" / "seed-1";
+  const pid_t sweep = startSweepInBackground(file, out, "1");
+  waitForCheckpoint(run, 3000);
+  const std::vector<pid_t> workers = childrenOf(sweep);
+  ASSERT_EQ(workers.size(), 1u) << "one job: one worker";
+  kill(workers[0], SIGKILL);
+  // Its newest checkpoint once it is dead: what the resume must start from.
+  waitpid(workers[0], nullptr, WNOHANG);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const long kept = newestCheckpoint(run);
+  EXPECT_EQ(exitCode(sweep), 3) << "a killed run is a failed run";
+  const Json failures = Json::parse(test::readText(out / "failures.json"));
+  ASSERT_EQ(failures.size(), 1u) << failures.dump();
+  EXPECT_EQ(failures[0]["seed"], 1);
+  EXPECT_EQ(failures[0]["error"], "killed by signal 9");
+  EXPECT_EQ(newestCheckpoint(out / "alpha-0.05" / "seed-2"), 60000) << "the other run went on";
+
+  auto again = runCli({"sweep", file.string(), "--jobs", "1", "--out", out.string()});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("1 done already"), std::string::npos) << again.out;
+  EXPECT_EQ(resumedFrom(run), kept) << "the resume starts at the newest checkpoint";
+  EXPECT_GE(kept, 3000);
+  EXPECT_EQ(csvWithoutWallTime(run), csvWithoutWallTime(soloRun(dir, 1)));
+}
+
+TEST(Sweep, ASweepKilledOutrightTakesItsWorkersWithItAndResumesToTheSameNumbers) {
+  const fs::path dir = test::freshDir("sweep-kill-all");
+  const fs::path file = writeFile(dir, "chain.sweep.json", longChainSweep());
+  const fs::path out = dir / "out";
+  const pid_t sweep = startSweepInBackground(file, out, "2");
+  waitForCheckpoint(out / "alpha-0.05" / "seed-1", 2000);
+  waitForCheckpoint(out / "alpha-0.05" / "seed-2", 2000);
+  const std::vector<pid_t> workers = childrenOf(sweep);
+  ASSERT_EQ(workers.size(), 2u);
+  kill(sweep, SIGKILL);
+  EXPECT_EQ(exitCode(sweep), -1);
+  // No run goes on writing into the directories the next sweep resumes.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  auto alive = [&] {
+    return std::any_of(workers.begin(), workers.end(), [](pid_t w) {
+      const std::string stat = test::readText(fs::path("/proc") / std::to_string(w) / "stat");
+      return !stat.empty() && stat.find(") Z") == std::string::npos;
+    });
+  };
+  while (alive() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_FALSE(alive()) << "the workers outlived their sweep";
+
+  auto again = runCli({"sweep", file.string(), "--jobs", "2", "--out", out.string()});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("0 done already"), std::string::npos) << again.out;
+  for (int seed : {1, 2}) {
+    const fs::path run = out / "alpha-0.05" / ("seed-" + std::to_string(seed));
+    EXPECT_GE(resumedFrom(run), 2000) << seed;
+    EXPECT_EQ(csvWithoutWallTime(run), csvWithoutWallTime(soloRun(dir, seed))) << seed;
+  }
 }
 
 TEST(Sweep, ADirectoryOfAnotherSweepOrInUseIsRefusedAndLeftAsItWas) {
