@@ -53,7 +53,8 @@ const char* kUsage =
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
     "      of each claim; written to DIR/summary/ (CSV, JSON, Markdown).\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...] [--max-modules N]\n"
-    "      Checks GRAPH and lists every problem as file:line:column: message.\n"
+    "      Checks GRAPH and lists every problem as file:line:column: message; a sweep file\n"
+    "      (*.sweep.json) is checked with every graph it names.\n"
     "  skygraph-run nodes [--json]\n"
     "      Lists the node types with their ports and parameters.\n"
     "  skygraph-run worker\n"
@@ -285,6 +286,18 @@ int main(int argc, char** argv) {
   if (cmd == "validate") {
     if (auto e = parseArgs(rest, {"--set", "--max-modules"}, args); !e.empty()) return usage(e);
     if (args.positional.size() != 1) return usage("validate needs exactly one GRAPH file");
+    if (const std::string& f = args.positional[0];
+        f.size() > 11 && f.compare(f.size() - 11, 11, ".sweep.json") == 0) {
+      Sweep sweep;
+      if (Problems p = readSweepFile(f, registry, sweep); !p.empty()) {
+        std::cerr << formatProblems(p);
+        return kExitBadInput;
+      }
+      std::cout << f << ": ok (" << sweep.conditions.size() << " conditions x "
+                << sweep.seeds.size() << " seeds, " << sweep.episodes << " episodes, "
+                << sweep.claims.size() << " claims)\n";
+      return kExitOk;
+    }
     LoadOptions lo;
     lo.sets = args.sets;
     lo.max_modules = args.max_modules;

@@ -3,9 +3,6 @@ add_executable(bench_comm bench_comm.cpp)
 target_link_libraries(bench_comm PRIVATE skygraph_nodes)
 target_compile_definitions(bench_comm PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-add_executable(learning_curves learning_curves.cpp)
-target_link_libraries(learning_curves PRIVATE skygraph_nodes Threads::Threads)
-
 add_executable(bench_maze2d bench_maze2d.cpp)
 target_link_libraries(bench_maze2d PRIVATE skygraph_nodes)
 target_compile_definitions(bench_maze2d PRIVATE SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

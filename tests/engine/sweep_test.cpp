@@ -90,6 +90,18 @@ TEST(Sweep, BadFilesAreRefusedNamingFileLineAndColumn) {
   }
 }
 
+TEST(Sweep, EveryShippedSweepFileIsValid) {
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(test::sourceDir() / "graphs/sweeps")) {
+    if (e.path().filename().string().find(".sweep.json") == std::string::npos) continue;
+    ++files;
+    auto r = runCli({"validate", e.path().string()});
+    EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+    EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;
+  }
+  EXPECT_GE(files, 11u) << "figure 4.4 twice, 4.5-4.12, and the first 200 humanoid episodes";
+}
+
 TEST(Sweep, EachRunEqualsSkygraphRunWhateverTheNumberOfJobs) {
   const fs::path dir = test::freshDir("sweep-equal");
   const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30));
