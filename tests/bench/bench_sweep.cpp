@@ -2,7 +2,7 @@
 //  - 1000 Maze2D runs of 10 episodes (short runs: what the sweep adds to each run weighs most)
 //    as a sweep with one job, against one process running them back to back;
 //  - a humanoid crawl sweep with 1 and 2 jobs (throughput ratio), and the scheduling overhead:
-//    the sweep's wall time against the time its runs took themselves.
+//    the sweep with one job against the same runs back to back in one process.
 //   build/bin/bench_sweep [--short-runs N] [--humanoid-runs N] [--humanoid-episodes E]
 #include <chrono>
 #include <cstdio>
@@ -12,7 +12,6 @@
 #include <sstream>
 #include <string>
 
-#include "engine/run/episodes_csv.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
 #include "nodes/register_all.h"
@@ -56,11 +55,24 @@ double sweep(const fs::path& file, const fs::path& out, int jobs, const NodeRegi
   return now() - t0;
 }
 
-// The wall time the run itself took: the last row's wall_time.
-double runTime(const fs::path& run) {
-  std::vector<EpisodeRow> rows;
-  readEpisodesCsv(run, rows);
-  return rows.empty() ? 0 : rows.back().wall_time;
+// Seeds 1..runs of `graph` run one after the other in this process, each writing its run
+// directory as skygraph-run does: what a sweep with one job is measured against. Seconds, or -1.
+double backToBack(const std::string& graph, long runs, long episodes, const fs::path& dir,
+                  const NodeRegistry& reg) {
+  const double t0 = now();
+  for (long seed = 1; seed <= runs; ++seed) {
+    RunOptions o;
+    o.graph_file = graph;
+    o.episodes = episodes;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.out_dir = dir / std::to_string(seed);
+    std::ostringstream sink;
+    if (startRun(o, reg, sink, sink) != kExitOk) {
+      std::fprintf(stderr, "run failed: %s\n", sink.str().c_str());
+      return -1;
+    }
+  }
+  return now() - t0;
 }
 
 }  // namespace
@@ -79,38 +91,25 @@ int main(int argc, char** argv) {
   const std::string maze = std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/maze2d/dcob.json";
 
   // Short runs: one process, back to back, each a run directory as skygraph-run writes it.
-  double t0 = now();
-  for (long seed = 1; seed <= short_runs; ++seed) {
-    RunOptions o;
-    o.graph_file = maze;
-    o.episodes = 10;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.out_dir = base / "solo" / std::to_string(seed);
-    std::ostringstream sink;
-    if (startRun(o, reg, sink, sink) != kExitOk) {
-      std::fprintf(stderr, "run failed: %s\n", sink.str().c_str());
-      return 1;
-    }
-  }
-  const double solo = now() - t0;
+  const double solo = backToBack(maze, short_runs, 10, base / "solo", reg);
+  if (solo < 0) return 1;
   const double swept = sweep(writeSweep(base / "short", maze, short_runs, 10), base / "short" / "out", 1, reg);
   if (swept < 0) return 1;
   std::printf("short runs: %ld Maze2D runs of 10 episodes in %.2f s back to back in one process, "
               "%.2f s as a sweep with 1 job (%.0f%% as fast)\n",
               short_runs, solo, swept, 100 * solo / swept);
 
-  // Humanoid: throughput with 1 and 2 jobs, and what the sweep adds to its runs' own time.
+  // Humanoid: throughput with 1 and 2 jobs, and what the sweep adds to its runs.
   const std::string crawl =
       std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/humanoid/crawl/3dof_grid_dcob.json";
   const fs::path hfile = writeSweep(base / "humanoid", crawl, humanoid_runs, humanoid_episodes);
   const double one = sweep(hfile, base / "humanoid" / "jobs1", 1, reg);
   const double two = sweep(hfile, base / "humanoid" / "jobs2", 2, reg);
   if (one < 0 || two < 0) return 1;
-  double own = 0;
-  for (long seed = 1; seed <= humanoid_runs; ++seed)
-    own += runTime(base / "humanoid" / "jobs1" / "c" / ("seed-" + std::to_string(seed)));
+  const double own = backToBack(crawl, humanoid_runs, humanoid_episodes, base / "humanoid-solo", reg);
+  if (own < 0) return 1;
   std::printf("humanoid: %ld runs of %ld episodes of 3-DoF-Grid DCOB in %.2f s with 1 job, %.2f s "
-              "with 2 (%.2fx); with 1 job the runs took %.2f s themselves, the sweep %.1f%% more\n",
+              "with 2 (%.2fx); back to back in one process %.2f s, so the sweep adds %.1f%%\n",
               humanoid_runs, humanoid_episodes, one, two, one / two, own, 100 * (one - own) / own);
   fs::remove_all(base);
   return 0;
