@@ -54,8 +54,9 @@ struct JointSpec {
   double hi_pi;
 };
 
-// Body box, capsules and feet as listed in humanoid01.md; the capsule "length" is the
-// distance between the joints at its ends, so neighbouring links overlap at their caps.
+// Body box, capsules and feet as listed in humanoid01.md. A capsule's listed length is tip to
+// tip, as in SkyAI's model: ODE gets a cylinder part of length - 2 r, for the geometry and the
+// mass alike. The joints are placed with the listed lengths.
 constexpr double bx = 0.037, by = 0.10537, bz = 0.09315;
 constexpr double hx = 0.041, hy = 0.021, hz = 0.0394;
 constexpr double arm_r = 0.012, shoulder_l = 0.02961, upper_l = 0.0595, fore_l = 0.07227;
@@ -71,7 +72,7 @@ std::array<LinkSpec, kLinkCount> linkSpecs() {
   using V = Eigen::Vector3d;
   auto box = [](double m, V s, V o) { return LinkSpec{K::box, s, Axis::z, m, o}; };
   auto capsule = [](double m, double r, double l, Axis a, V o) {
-    return LinkSpec{K::capsule, V(r, l, 0), a, m, o};
+    return LinkSpec{K::capsule, V(r, l - 2 * r, 0), a, m, o};
   };
   auto sphere = [](double m, double r, V o) { return LinkSpec{K::sphere, V(r, 0, 0), Axis::z, m, o}; };
   std::array<LinkSpec, kLinkCount> s{};
@@ -154,8 +155,33 @@ void toOde(const Eigen::Matrix3d& m, dMatrix3 r) {
 
 }  // namespace
 
-HumanoidModel::HumanoidModel(const HumanoidOptions& options) : options_(options) {
+LowPass2::LowPass2(double cutoff_hz, double q, double dt) {
+  const double w0 = 2 * kPi * cutoff_hz * dt;
+  const double alpha = std::sin(w0) / (2 * q), c = std::cos(w0), a0 = 1 + alpha;
+  b0_ = b2_ = (1 - c) / 2 / a0;
+  b1_ = (1 - c) / a0;
+  a1_ = -2 * c / a0;
+  a2_ = (1 - alpha) / a0;
+}
+
+double LowPass2::step(double x) {
+  const double y = b0_ * x + b1_ * x1_ + b2_ * x2_ - a1_ * y1_ - a2_ * y2_;
+  x2_ = x1_;
+  x1_ = x;
+  y2_ = y1_;
+  y1_ = y;
+  return y;
+}
+
+HumanoidModel::HumanoidModel(const HumanoidOptions& options)
+    : options_(options),
+      body_filter_(options.contact_cutoff_hz, options.contact_q, options.time_step),
+      head_filter_(options.contact_cutoff_hz, options.contact_q, options.time_step) {
   if (!(options_.time_step > 0)) throw std::invalid_argument("HumanoidModel: time_step must be > 0");
+  if (!(options_.contact_cutoff_hz > 0) || !(options_.contact_q > 0) ||
+      options_.contact_cutoff_hz >= 0.5 / options_.time_step)
+    throw std::invalid_argument(
+        "HumanoidModel: the contact filter needs a cutoff in (0, half the step rate) and Q > 0");
   initOdeOnce();
   // Collision uses per-thread scratch memory in ODE 0.16; allocating it is idempotent.
   dAllocateODEDataForThread(dAllocateMaskAll);
@@ -290,6 +316,8 @@ void HumanoidModel::reset(const Eigen::Isometry3d& placement) {
   torques_.setZero();
   torque_mode_ = false;
   body_contact_ = head_contact_ = false;
+  body_filter_.reset();
+  head_filter_.reset();
   diverged_ = false;
   time_ = 0;
 }
@@ -350,8 +378,8 @@ void HumanoidModel::collide(dGeomID a, dGeomID b) {
   const int n = dCollide(a, b, kMaxContacts, &c[0].geom, sizeof(dContact));
   if (n <= 0) return;
   if (a == ground_) {
-    if (b == geoms_[kBodyLink]) body_contact_ = true;
-    if (b == geoms_[kHeadLink]) head_contact_ = true;
+    if (b == geoms_[kBodyLink]) body_touch_ = true;
+    if (b == geoms_[kHeadLink]) head_touch_ = true;
   }
   dBodyID ba = dGeomGetBody(a);
   dBodyID bb = dGeomGetBody(b);
@@ -387,7 +415,16 @@ void HumanoidModel::step(double dt_total) {
   const long n = std::max(1L, std::lround(dt_total / options_.time_step));
   for (long k = 0; k < n; ++k) {
     applyJointTorques();
+    body_touch_ = head_touch_ = false;
     collideAll();
+    if (options_.filter_contacts) {
+      const double th = options_.contact_threshold;
+      body_contact_ = body_filter_.step(body_touch_ ? 1.0 : 0.0) > th || body_contact_;
+      head_contact_ = head_filter_.step(head_touch_ ? 1.0 : 0.0) > th || head_contact_;
+    } else {
+      body_contact_ = body_contact_ || body_touch_;
+      head_contact_ = head_contact_ || head_touch_;
+    }
     if (options_.quick_step)
       dWorldQuickStep(world_, options_.time_step);
     else
@@ -451,6 +488,17 @@ bool HumanoidModel::unstable() const {
     if (q[j] < r.lo - kMaxStopOvershoot || q[j] > r.hi + kMaxStopOvershoot) return true;
   }
   return false;
+}
+
+LinkMass HumanoidModel::linkMass(int link) const {
+  if (link < 0 || link >= kLinkCount) throw std::out_of_range("HumanoidModel::linkMass");
+  dMass m;
+  dBodyGetMass(bodies_[link], &m);
+  LinkMass out;
+  out.mass = m.mass;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out.inertia(i, j) = m.I[i * 4 + j];
+  return out;
 }
 
 double HumanoidModel::totalMass() const {

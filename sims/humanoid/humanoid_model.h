@@ -32,6 +32,12 @@ struct Shape {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
+// A link's mass and its inertia about its centre, in the link's own axes (ODE's dMass).
+struct LinkMass {
+  double mass = 0;
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
 struct JointRange {
   double lo = 0;
   double hi = 0;
@@ -48,6 +54,26 @@ struct HumanoidOptions {
   // The real actuators cannot exceed the limit, so direct torques are clipped unless a test
   // deliberately wants to break the simulation.
   bool clip_direct_torques = true;
+  // SkyAI's fall detection: each link's ground contact (1 or 0 per physics step) through a
+  // second-order low-pass filter, a contact where the output passes the threshold; a touch of a
+  // few milliseconds is then no fall. Off: any contact during a step counts.
+  bool filter_contacts = false;
+  double contact_cutoff_hz = 10;
+  double contact_q = 0.8;
+  double contact_threshold = 0.1;
+};
+
+// A second-order low-pass filter (the biquad of the audio-EQ cookbook, bilinear transform) for
+// one signal sampled every `dt`.
+class LowPass2 {
+ public:
+  LowPass2(double cutoff_hz, double q, double dt);
+  double step(double x);
+  void reset() { x1_ = x2_ = y1_ = y2_ = 0; }
+
+ private:
+  double b0_, b1_, b2_, a1_, a2_;
+  double x1_ = 0, x2_ = 0, y1_ = 0, y2_ = 0;
 };
 
 // The 18-link, 17-hinge small humanoid of the thesis (SkyAI humanoid01) in ODE, with the PD
@@ -80,12 +106,14 @@ class HumanoidModel {
   Eigen::VectorXd jointAngles() const;
   Eigen::VectorXd jointVelocities() const;
   double bodyHeight() const;
-  // Whether the body box / head touched the ground during the last call to step().
+  // Whether the body box / head touched the ground during the last call to step() (filtered as
+  // HumanoidOptions::filter_contacts says).
   bool bodyContact() const { return body_contact_; }
   bool headContact() const { return head_contact_; }
   bool unstable() const;
 
   double totalMass() const;
+  LinkMass linkMass(int link) const;
   static JointRange jointRange(int i);
   double time() const { return time_; }
   const HumanoidOptions& options() const { return options_; }
@@ -126,6 +154,9 @@ class HumanoidModel {
   bool torque_mode_ = false;
   bool body_contact_ = false;
   bool head_contact_ = false;
+  bool body_touch_ = false;  // raw contacts of the current physics step
+  bool head_touch_ = false;
+  LowPass2 body_filter_, head_filter_;
   bool diverged_ = false;
   double time_ = 0;
 };

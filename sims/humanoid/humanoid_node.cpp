@@ -9,7 +9,9 @@ namespace skygraph {
 
 void HumanoidNode::reset() {
   humanoid::HumanoidOptions o;
+  o.quick_step = stepper() == "quick";
   o.quick_step_iterations = solver_iterations();
+  o.filter_contacts = fall_contact() == "filtered";
   o.torque_limit = torque_limit();
   model_ = std::make_unique<humanoid::HumanoidModel>(o);
   placeAtStart();

@@ -39,8 +39,20 @@ class HumanoidNode final : public Module, public render::SceneSource {
                              "Torque limit of every joint in Nm (thesis: 1.03), for the PD loop "
                              "and for direct torques alike.",
                              {.min = 0}};
+  Param<std::string> stepper{this, "stepper", "quick",
+                             "ODE's solver: \"exact\" (dWorldStep, the LCP solved exactly, as SkyAI "
+                             "stepped) or \"quick\" (dWorldQuickStep, solver_iterations "
+                             "iterations per step: faster, less exact).",
+                             {.choices = {"exact", "quick"}}};
   Param<int> solver_iterations{this, "solver_iterations", 20,
                                "Iterations of ODE's quick stepper per 0.2 ms step.", {.min = 1}};
+  Param<std::string> fall_contact{this, "fall_contact", "raw",
+                                  "Which ground contacts of the body and head count (for the "
+                                  "falls of r_fd): \"raw\" any contact during a step; "
+                                  "\"filtered\" SkyAI's: each contact signal through a "
+                                  "second-order low-pass filter (10 Hz, Q 0.8), counted above "
+                                  "0.1, so a touch of a few milliseconds is no fall.",
+                                  {.choices = {"raw", "filtered"}}};
 
   Slot<EpisodeInfo> episode_start{this, "episode_start", handler<&HumanoidNode::onEpisodeStart>,
                                   "Puts the robot back in its standing pose."};

@@ -40,6 +40,52 @@ TEST(HumanoidModel, TotalMassIs1200Grams) {
   EXPECT_NEAR(model.totalMass(), 1.2, 1.2e-9);
 }
 
+// humanoid01.md: a capsule's listed length is tip to tip, so ODE's cylinder part is length - 2r
+// (a thigh's 0.05799 - 2 x 0.018575 = 0.02084), in the geometry and in the mass.
+TEST(HumanoidModel, CapsuleLengthsAreTipToTip) {
+  HumanoidModel model;
+  const auto shapes = model.shapes();
+  const struct {
+    int link;
+    double listed, radius;
+  } capsules[] = {{2, 0.02961, 0.012},   {3, 0.0595, 0.012},    {4, 0.07227, 0.012},
+                  {9, 0.05799, 0.018575}, {10, 0.05748, 0.018575}, {5, 0.02961, 0.012},
+                  {14, 0.05799, 0.018575}};
+  for (const auto& c : capsules) {
+    ASSERT_EQ(shapes[c.link].kind, Shape::Kind::capsule) << c.link;
+    EXPECT_NEAR(shapes[c.link].size.x(), c.radius, 1e-12) << c.link;
+    EXPECT_NEAR(shapes[c.link].size.y(), c.listed - 2 * c.radius, 1e-12) << c.link;
+  }
+  EXPECT_NEAR(shapes[9].size.y(), 0.02084, 1e-9);
+}
+
+// The thigh's inertia against the solid capsule's formula, worked here by hand: a cylinder of
+// length L and two hemispheres of radius r with the link's mass (0.06784 scaled to the 1.2 kg
+// robot) spread at one density.
+TEST(HumanoidModel, ThighInertiaIsThatOfItsCapsule) {
+  HumanoidModel model;
+  const double m = 0.06784 * 1.2 / 0.7397, r = 0.018575, L = 0.05799 - 2 * r;
+  const double v_cyl = kPi * r * r * L, v_sph = 4.0 / 3.0 * kPi * r * r * r;
+  const double m_cyl = m * v_cyl / (v_cyl + v_sph), m_sph = m - m_cyl;
+  // About the axis; across it, each hemisphere's centre of mass sits 3r/8 past the cylinder's end.
+  const double axial = m_cyl * r * r / 2 + m_sph * 2 * r * r / 5;
+  const double across = m_cyl * (r * r / 4 + L * L / 12) +
+                        m_sph * (0.4 * r * r + 0.375 * r * L + 0.25 * L * L);
+  for (int link : {9, 14}) {
+    const LinkMass lm = model.linkMass(link);
+    EXPECT_NEAR(lm.mass, m, 1e-12);
+    EXPECT_NEAR(lm.inertia(2, 2), axial, 1e-12 * axial) << link;  // the capsule's axis is z
+    EXPECT_NEAR(lm.inertia(0, 0), across, 1e-9 * across) << link;
+    EXPECT_NEAR(lm.inertia(1, 1), across, 1e-9 * across) << link;
+  }
+  // What the listed length as the cylinder gave: a third more transverse inertia at least.
+  const double long_l = 0.05799, long_cyl = kPi * r * r * long_l;
+  const double lc = m * long_cyl / (long_cyl + v_sph), ls = m - lc;
+  const double too_long = lc * (r * r / 4 + long_l * long_l / 12) +
+                          ls * (0.4 * r * r + 0.375 * r * long_l + 0.25 * long_l * long_l);
+  EXPECT_GT(too_long / across, 1.8);
+}
+
 TEST(HumanoidModel, JointRangesMatchTheModel) {
   const double lo[kJointCount] = {-0.5, -0.5, -0.99,   -0.5, -0.5, -1.0 / 12, -0.5, -0.5, -0.5,
                                   -0.78, -1,  -1,      -1.0 / 9, -0.5, -0.78, -1,   -1};
@@ -117,6 +163,57 @@ TEST(HumanoidModel, LyingOnTheBackTouchesTheBody) {
   EXPECT_TRUE(touched);
   EXPECT_FALSE(model.unstable());
   EXPECT_LT(model.bodyHeight(), 0.05);
+}
+
+// SkyAI's contact filter, 10 Hz and Q 0.8 at the 0.2 ms step: a second-order system with
+// zeta = 1 / (2 Q) = 0.625, so a step overshoots by exp(-pi zeta / sqrt(1 - zeta^2)) = 8.1%
+// and passes the 0.1 threshold after about 8 ms; a touch of 1 ms stays far below it.
+TEST(HumanoidModel, ContactFilterOfSkyAI) {
+  const double dt = 0.0002, zeta = 1 / (2 * 0.8);
+  LowPass2 f(10, 0.8, dt);
+  double peak = 0, crossed = -1, y = 0;
+  for (int k = 0; k < 5000; ++k) {
+    y = f.step(1.0);
+    peak = std::max(peak, y);
+    if (crossed < 0 && y > 0.1) crossed = (k + 1) * dt;
+  }
+  EXPECT_NEAR(y, 1.0, 1e-6) << "unit gain at rest";
+  EXPECT_NEAR(peak - 1, std::exp(-kPi * zeta / std::sqrt(1 - zeta * zeta)), 2e-3);
+  EXPECT_GT(crossed, 0.007);
+  EXPECT_LT(crossed, 0.009);
+  f.reset();
+  double pulse = 0;
+  for (int k = 0; k < 2000; ++k) pulse = std::max(pulse, f.step(k < 5 ? 1.0 : 0.0));
+  EXPECT_LT(pulse, 0.05) << "a 1 ms touch is no contact";
+  EXPECT_GT(pulse, 0.0);
+}
+
+// The filtered contacts see a body lying on the ground as the raw ones do, 8 ms later.
+TEST(HumanoidModel, FilteredContactsSeeABodyOnTheGround) {
+  int firsts[2] = {-1, -1};
+  for (bool filtered : {false, true}) {
+    HumanoidOptions o;
+    o.filter_contacts = filtered;
+    HumanoidModel model(o);
+    Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+    placement.rotate(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+    placement.pretranslate(Eigen::Vector3d(0, 0, 0.0505));
+    model.reset(placement);
+    int first = -1;
+    for (int k = 0; k < 400 && first < 0; ++k) {
+      model.step(0.001);
+      if (model.bodyContact()) first = k;
+    }
+    ASSERT_GE(first, 0) << filtered;
+    std::printf("%s contacts: the body touches after %d ms\n", filtered ? "filtered" : "raw", first + 1);
+    // Lying still, it keeps touching.
+    model.step(0.2);
+    model.step(0.001);
+    EXPECT_TRUE(model.bodyContact()) << filtered;
+    firsts[filtered] = first;
+  }
+  EXPECT_GE(firsts[1] - firsts[0], 7);
+  EXPECT_LE(firsts[1] - firsts[0], 10);
 }
 
 TEST(HumanoidModel, TiltedBackwardFallsOver) {
