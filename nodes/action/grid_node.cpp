@@ -56,7 +56,18 @@ void GridWiresNode::reset() {
   wire_set_.count = size_;
   wire_set_.dimension = grid_->N_D();
   wire_set_.initialize = [this](int i, Eigen::Ref<Eigen::VectorXd> U) { grid_->dq(i, U); };
-  wire_set_.constrain = nullptr;  // section 4.5.2 states none for WF3 / WF5
+  if (!constrain_wires()) {
+    wire_set_.constrain = nullptr;
+    return;
+  }
+  // The grid spans +-(N_grid - 1)/2 dphi per joint: that half-width is 1 in wire_radius's units.
+  const double radius = wire_radius() * 0.5 * (n_grid() - 1) * dphi();
+  wire_set_.constrain = [this, radius](int i, Eigen::Ref<Eigen::VectorXd> U) {
+    Eigen::VectorXd centre(U.size());
+    grid_->dq(i, centre);
+    const double d = (U - centre).norm();
+    if (d > radius) U = centre + (radius / d) * (U - centre);
+  };
 }
 
 void GridWiresNode::onExecute(const Eigen::VectorXd& U) {

@@ -67,9 +67,19 @@ class GridWiresNode final : public JointDisplacementExecutor {
   static NodeInfo info() {
     return {"GridWires", "action",
             "The wire-fitting baseline on the grid (WF3 and WF5 of section 4.5.2, eq. 4.30): one "
-            "control wire per grid action, U_i starting at its displacement dq and free to move; "
-            "`execute` holds q^d = C_p(x) + U for `duration`."};
+            "control wire per grid action, U_i starting at its displacement dq and kept within "
+            "`wire_radius` of it (section 2.2.2: \"each U_i is constrained around the "
+            "corresponding point on the Grid\"); `execute` holds q^d = C_p(x) + U for "
+            "`duration`."};
   }
+  Param<bool> constrain_wires{this, "constrain_wires", true,
+                              "Keep each U_i inside a ball around its grid point after every "
+                              "update (section 2.2.2); false: the wires move freely."};
+  Param<double> wire_radius{this, "wire_radius", 0.4,
+                            "The ball's radius in units where the grid spans [-1, 1] per joint "
+                            "(SkyAI's 0.4; the thesis gives no number): 0.4 dphi for Grid3, "
+                            "0.8 dphi for Grid5.",
+                            {.min = 0}};
   Slot<Eigen::VectorXd> execute{this, "execute", handler<&GridWiresNode::onExecute>,
                                 "Starts the displacement U."};
   OutPort<fa::WireSet> wires{this, "wires", &wire_set_, "The control wires for wire-fitting."};

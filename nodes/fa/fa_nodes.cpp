@@ -33,6 +33,7 @@ void WireFittingNode::reset() {
     fail(e.what());
   }
   if (w.constrain) wf_->setConstraint(w.constrain);
+  wf_->setGradientClip(gradient_clip());
   avf_ = wf_.get();
 }
 

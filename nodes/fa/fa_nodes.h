@@ -52,6 +52,11 @@ class WireFittingNode final : public ApproximatorNode {
   }
   Param<double> smoothing{this, "smoothing", fa::WireFitting::kDefaultSmoothing,
                           "C of eq. 2.7.", {.min = 0}};
+  Param<double> gradient_clip{this, "gradient_clip", 1.0,
+                              "Each element of grad Q is clipped to [-c, c] before the update "
+                              "(SkyAI's 1; the thesis is silent); 0: no clip. Near a wire the "
+                              "gradient of its U_i grows without bound.",
+                              {.min = 0}};
   InPort<fa::WireSet> wires{this, "wires", "The control wires of the action space."};
 
   void reset() override;

@@ -1,5 +1,6 @@
 #include "nodes/fa/wire_fitting.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -122,9 +123,9 @@ void WireFitting::addGradient(const Eigen::VectorXd& phi, const ActionRef& a, do
     // Near a wire with d_k = 0, Q = q_k + d_k sum_{i!=k} (q_i - q_k)/d_i + O(d_k^2), and d_k has
     // zero gradient there (u = U_k, and q_k is the max). So only theta of the zero set moves;
     // among tied wires the mean is the symmetric subgradient.
-    const double share = scale / zero_count_;
+    const double share = 1.0 / zero_count_;
     for (int i = 0; i < wires_; ++i)
-      if (d_(i) == 0) target.segment(thetaOffset(i), feature_size_) += share * phi;
+      if (d_(i) == 0) addClipped(share, phi, scale, target.segment(thetaOffset(i), feature_size_));
     return;
   }
   const Eigen::Ref<const Eigen::VectorXd> u = actionOf(a);
@@ -143,11 +144,28 @@ void WireFitting::addGradient(const Eigen::VectorXd& phi, const ActionRef& a, do
     // dQ/dq_j = w_j/sum w - C b_j + [j = argmax q] C sum_i b_i: d_i holds C (max q - q_i).
     double dq = (d_min / d_(j)) / sum_ratio_ - smoothing_ * b_j;
     if (j == argmax_q_) dq += smoothing_ * sum_b;
-    target.segment(thetaOffset(j), feature_size_) += (scale * dq) * phi;
-    // dd_j/dU_j = 2 (U_j - u)
-    target.segment(controlOffset(j), action_dim_) +=
-        (2 * scale * b_j) * (params_.segment(controlOffset(j), action_dim_) - u);
+    if (clip_ <= 0) {
+      target.segment(thetaOffset(j), feature_size_) += (scale * dq) * phi;
+      // dd_j/dU_j = 2 (U_j - u)
+      target.segment(controlOffset(j), action_dim_) +=
+          (2 * scale * b_j) * (params_.segment(controlOffset(j), action_dim_) - u);
+      continue;
+    }
+    addClipped(dq, phi, scale, target.segment(thetaOffset(j), feature_size_));
+    auto U = target.segment(controlOffset(j), action_dim_);
+    for (Eigen::Index k = 0; k < action_dim_; ++k)
+      U(k) += scale * std::clamp(2 * b_j * (params_(controlOffset(j) + k) - u(k)), -clip_, clip_);
   }
+}
+
+void WireFitting::addClipped(double factor, const Eigen::VectorXd& v, double scale,
+                             Eigen::Ref<Eigen::VectorXd> target) const {
+  if (clip_ <= 0) {
+    target += (scale * factor) * v;
+    return;
+  }
+  for (Eigen::Index k = 0; k < v.size(); ++k)
+    target(k) += scale * std::clamp(factor * v(k), -clip_, clip_);
 }
 
 void WireFitting::afterUpdate() {

@@ -28,6 +28,10 @@ class WireFitting final : public ActionValueFunction {
               double smoothing = kDefaultSmoothing);
 
   void setConstraint(Constraint constraint) { constraint_ = std::move(constraint); }
+  // Each element of grad Q (before any scaling) is clipped to [-c, c]; 0: no clip. Near a wire
+  // (d_j -> 0) the U_j part grows as 1 / d_j, which SkyAI clips at 1.
+  void setGradientClip(double c) { clip_ = c; }
+  double gradientClip() const { return clip_; }
 
   int wireCount() const { return wires_; }
   Eigen::Index actionDimension() const override { return action_dim_; }
@@ -62,12 +66,16 @@ class WireFitting final : public ActionValueFunction {
   Eigen::Index thetaOffset(int wire) const { return wire * stride_; }
   Eigen::Index controlOffset(int wire) const { return wire * stride_ + feature_size_; }
   int checkedWire(int wire) const;
+  // target += scale * clip(factor * v), element by element, without allocating.
+  void addClipped(double factor, const Eigen::VectorXd& v, double scale,
+                  Eigen::Ref<Eigen::VectorXd> target) const;
 
   Eigen::Index feature_size_;
   Eigen::Index action_dim_;
   int wires_;
   Eigen::Index stride_;
   double smoothing_;
+  double clip_ = 0;
   // (theta_1^T, U_1^T, theta_2^T, U_2^T, ...), the layout of section 2.2.2.
   Eigen::VectorXd params_;
   Constraint constraint_;

@@ -91,16 +91,26 @@ std::vector<std::string> checkCouplingMatrix(const Eigen::MatrixXd& C) {
   return problems;
 }
 
-Eigen::MatrixXd jointReduction(const Eigen::MatrixXd& C) {
+Eigen::MatrixXd jointReduction(const Eigen::MatrixXd& C, StateConvention convention) {
+  if (convention == StateConvention::representative) {
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(C.cols(), C.rows());
+    for (Eigen::Index g = 0; g < C.cols(); ++g)
+      for (Eigen::Index j = 0; j < C.rows(); ++j)
+        if (C(j, g) != 0.0) {
+          R(g, j) = 1.0 / C(j, g);
+          break;
+        }
+    return R;
+  }
   // C^T C is diagonal for disjoint groups, so the pseudo-inverse is a scaled transpose.
   Eigen::MatrixXd R = C.transpose();
   for (Eigen::Index g = 0; g < C.cols(); ++g) R.row(g) /= C.col(g).squaredNorm();
   return R;
 }
 
-Eigen::MatrixXd stateReduction(const Eigen::MatrixXd& C) {
+Eigen::MatrixXd stateReduction(const Eigen::MatrixXd& C, StateConvention convention) {
   const auto n = static_cast<int>(C.cols());
-  const Eigen::MatrixXd Cq = jointReduction(C);
+  const Eigen::MatrixXd Cq = jointReduction(C, convention);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(reducedStateDim(n), kStateDim);
   X(0, whole::kPosition + 2) = 1.0;
   for (int i = 0; i < 4; ++i) X(1 + i, whole::kQuaternion + i) = 1.0;

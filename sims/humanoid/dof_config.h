@@ -36,12 +36,21 @@ Eigen::MatrixXd couplingMatrix(const std::vector<JointGroup>& groups);
 // non-finite entry); empty when it is usable.
 std::vector<std::string> checkCouplingMatrix(const Eigen::MatrixXd& C_U);
 
-// The reduction of joint angles: q_ND = C_q q, the least-squares inverse of C_U (for a joint in
-// one group with sign s, the group's angle is the mean of s * q_j over its joints).
-Eigen::MatrixXd jointReduction(const Eigen::MatrixXd& C_U);
+// How a coupled group's angle is read off the robot. SkyAI reads one representative joint per
+// group (the first: q1 for the arms, q8 for the hips, q9 for the knees in 3-DoF); the mean of
+// the group's joints is the least-squares inverse of C_U, but once one joint of a group reaches
+// its stop the mean no longer follows the others.
+enum class StateConvention { representative, mean };
+
+// The reduction of joint angles: q_ND = C_q q. Mean: C_q = C_U^# (for a joint in one group with
+// sign s, the group's angle is the mean of s * q_j); representative: s * q_j of the group's
+// first joint (its first nonzero row of C_U).
+Eigen::MatrixXd jointReduction(const Eigen::MatrixXd& C_U,
+                               StateConvention convention = StateConvention::mean);
 
 // C_X of eq. 6.20: x = (c_0z, quaternion, q_ND, dc_0, omega, dq_ND), 11 + 2 N_D rows x 47.
-Eigen::MatrixXd stateReduction(const Eigen::MatrixXd& C_U);
+Eigen::MatrixXd stateReduction(const Eigen::MatrixXd& C_U,
+                               StateConvention convention = StateConvention::mean);
 inline int reducedStateDim(int n_d) { return 11 + 2 * n_d; }
 // Offsets of q_ND and dq_ND inside the eq. 6.20 state.
 inline int reducedAnglesAt() { return 5; }

@@ -22,8 +22,11 @@ std::vector<ConfigProblem> HumanoidDoFNode::configure() {
     }
   }
   n_d_ = static_cast<int>(C_U_.cols());
-  C_X_ = humanoid::stateReduction(C_U_);
-  C_q_ = humanoid::jointReduction(C_U_);
+  const auto convention = state_convention() == "representative"
+                              ? humanoid::StateConvention::representative
+                              : humanoid::StateConvention::mean;
+  C_X_ = humanoid::stateReduction(C_U_, convention);
+  C_q_ = humanoid::jointReduction(C_U_, convention);
   x_ = Eigen::VectorXd::Zero(C_X_.rows());
   q_ = dq_ = Eigen::VectorXd::Zero(n_d_);
   u_w_ = Eigen::VectorXd::Zero(humanoid::kJointCount);

@@ -24,6 +24,12 @@ class HumanoidDoFNode final : public Module {
                  "`coupling` is given).", {.min = 1}};
   Param<Eigen::MatrixXd> coupling{this, "coupling", Eigen::MatrixXd(0, 0),
                                   "Own C_U (17 x N_D); empty: the one of `dof`."};
+  Param<std::string> state_convention{
+      this, "state_convention", "mean",
+      "How a coupled group's angle is read: \"representative\", its first joint (SkyAI: q1 for "
+      "the arms, q8 the hips, q9 the knees in 3-DoF), or \"mean\", the mean over its joints "
+      "(C_U's pseudo-inverse), which stops following the others once one joint is at its stop.",
+      {.choices = {"representative", "mean"}}};
 
   InPort<Eigen::VectorXd> whole_state{this, "whole_state", "The Humanoid's 47-value state."};
   InPort<Eigen::VectorXd> command{this, "command", "The reduced command u (N_D values).",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/graph.h"
+#include "nodes/fa/wire_set.h"
 #include "tests/support/test_registry.h"
 #include "tests/support/vectors.h"
 
@@ -66,6 +67,54 @@ TEST_F(GridNodeTest, ActionLastsTenStepsOf10ms) {
   EXPECT_EQ(d->ends, 0);
   d->step.emit({0, 10, 0.1, 0.01});
   EXPECT_EQ(d->ends, 1);
+}
+
+// WF3 and WF5 (section 2.2.2): each U_i stays within wire_radius of its grid point, in units
+// where the grid spans [-1, 1] per joint: 0.4 dphi for Grid3, 0.8 dphi for Grid5.
+TEST(GridNode, GridWiresStayInABallAroundTheirGridPoint) {
+  NodeRegistry reg;
+  registerAllNodes(reg);
+  reg.add<Driver>();
+  const double dphi = 0.2617993877991494;
+  for (int n_grid : {3, 5}) {
+    Graph g(reg, 1);
+    g.add(reg.create("TestDriver"), "d");
+    auto m = reg.create("GridWires");
+    ASSERT_EQ(m->param("cp")->set(Json::parse("[[1,0,0,0],[0,1,0,0]]")), std::nullopt);
+    ASSERT_EQ(m->param("n_grid")->set(Json(n_grid)), std::nullopt);
+    ASSERT_TRUE(m->configure().empty());
+    auto* wires = static_cast<GridWiresNode*>(&g.add(std::move(m), "wf"));
+    ASSERT_EQ(g.connect("d.state", "wf.state"), std::nullopt);
+    g.resetAll();
+    const fa::WireSet& w = wires->wires.get();
+    ASSERT_EQ(w.count, n_grid * n_grid);
+    ASSERT_TRUE(w.constrain);
+    const double radius = 0.4 * (n_grid - 1) / 2 * dphi;
+    for (int i : {0, w.count / 2, w.count - 1}) {
+      Eigen::VectorXd centre(2);
+      w.initialize(i, centre);
+      // Moved 3 radii away along (3, 4)/5: back onto the ball, in the same direction.
+      Eigen::VectorXd U = centre + 3 * radius * test::vec({0.6, 0.8});
+      w.constrain(i, U);
+      EXPECT_NEAR((U - centre).norm(), radius, 1e-12) << n_grid << " " << i;
+      EXPECT_TRUE((U - centre).normalized().isApprox(test::vec({0.6, 0.8}), 1e-12));
+      // Inside the ball: left alone.
+      const Eigen::VectorXd inside = centre + 0.5 * radius * test::vec({-1, 0});
+      U = inside;
+      w.constrain(i, U);
+      EXPECT_EQ(U, inside);
+    }
+  }
+  // constrain_wires false: free wires, as before.
+  Graph g(reg, 1);
+  g.add(reg.create("TestDriver"), "d");
+  auto m = reg.create("GridWires");
+  ASSERT_EQ(m->param("cp")->set(Json::parse("[[1,0,0,0],[0,1,0,0]]")), std::nullopt);
+  ASSERT_EQ(m->param("constrain_wires")->set(Json(false)), std::nullopt);
+  auto* wires = static_cast<GridWiresNode*>(&g.add(std::move(m), "wf"));
+  ASSERT_EQ(g.connect("d.state", "wf.state"), std::nullopt);
+  g.resetAll();
+  EXPECT_FALSE(wires->wires.get().constrain);
 }
 
 TEST(GridNode, EvenNGridIsRefusedAtLoadTime) {

@@ -183,6 +183,35 @@ TEST(WireFitting, GradientLayoutAndScale) {
   EXPECT_TRUE(g.isApprox(expected, kEps)) << g.transpose();
 }
 
+// SkyAI's clip: every element of grad Q to [-c, c] before the scale (the step size times the
+// TD error, or 1 for a trace), so grad Q is the central-difference-checked one, clipped.
+TEST(WireFitting, GradientClipBoundsEveryElementBeforeTheScale) {
+  for (unsigned seed : {31u, 32u}) {
+    RandomSetup s(seed, 0.001);
+    // Close to a lower wire's U, where its U gradient (1 / d) is large.
+    const int other = (s.argmaxWire() + 1) % 5;
+    const Eigen::VectorXd u = s.wf->controlVector(other) + test::vec({0.003, -0.002});
+    Eigen::VectorXd raw = Eigen::VectorXd::Zero(s.wf->parameterSize());
+    s.wf->addGradient(s.phi, {-1, &u}, 1.0, raw);
+    const double c = 0.2;
+    ASSERT_GT(raw.cwiseAbs().maxCoeff(), c) << "the case must need the clip";
+    s.wf->setGradientClip(c);
+    for (double scale : {1.0, -2.5}) {
+      Eigen::VectorXd clipped = Eigen::VectorXd::Zero(s.wf->parameterSize());
+      s.wf->addGradient(s.phi, {-1, &u}, scale, clipped);
+      for (Eigen::Index p = 0; p < raw.size(); ++p)
+        EXPECT_NEAR(clipped(p), scale * std::clamp(raw(p), -c, c), 1e-12) << p;
+    }
+    // At the max wire (d = 0) the gradient is phi in its theta: clipped the same way.
+    const Eigen::VectorXd at_max = s.wf->controlVector(s.argmaxWire());
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(s.wf->parameterSize());
+    s.wf->addGradient(s.phi, {-1, &at_max}, 1.0, g);
+    const Eigen::VectorXd expected = s.phi.cwiseMin(c);
+    EXPECT_TRUE(g.segment(s.argmaxWire() * 6, 4).isApprox(expected, 1e-12));
+    EXPECT_GT(s.phi.maxCoeff(), c) << "phi itself is clipped here";
+  }
+}
+
 TEST(WireFitting, ConstraintHookRunsForEveryWireAfterUpdate) {
   WireFitting wf(2, {vec({0.0, 0.0}), vec({1.0, 0.0}), vec({0.0, 1.0})});
   const Eigen::VectorXd centers[] = {vec({0.0, 0.0}), vec({1.0, 0.0}), vec({0.0, 1.0})};

@@ -64,6 +64,36 @@ TEST(DoFConfig, StateOfEquation620) {
   EXPECT_EQ(reducedVelocitiesAt(5), 16);
 }
 
+// SkyAI's convention: one joint per group. In 3-DoF the groups' first joints are q1 (arms), q8
+// (hips) and q9 (knees); with the knee group's signs (+1, -1, +1, -1) q9 enters with +1.
+TEST(DoFConfig, RepresentativeStateReadsTheFirstJointOfEachGroup) {
+  const Eigen::MatrixXd C = couplingMatrix(dofGroups(3));
+  const Eigen::MatrixXd X = stateReduction(C, StateConvention::representative);
+  Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(kStateDim, 0.0, kStateDim - 1.0);
+  const Eigen::VectorXd x = X * w;
+  // Whole-state entries: joint angles from 13, joint velocities from 30.
+  EXPECT_EQ(x[5], 13.0 + 1);
+  EXPECT_EQ(x[6], 13.0 + 8);
+  EXPECT_EQ(x[7], 13.0 + 9);
+  EXPECT_EQ(x[11 + 3], 30.0 + 1);
+  EXPECT_EQ(x[11 + 5], 30.0 + 9);
+  // A group whose first joint has sign -1 reads it negated: the representative still inverts
+  // the expansion, as the mean does.
+  Eigen::MatrixXd Cneg = C;
+  Cneg.col(2) *= -1;
+  for (const Eigen::MatrixXd& c : {C, Cneg})
+    EXPECT_TRUE((jointReduction(c, StateConvention::representative) * c)
+                    .isApprox(Eigen::MatrixXd::Identity(3, 3)));
+  EXPECT_EQ(jointReduction(Cneg, StateConvention::representative)(2, 9), -1.0);
+  // An elbow held at its stop while the shoulder goes on: the representative follows the
+  // shoulder, the mean moves half as far.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
+  q[1] = q[4] = 0.8;
+  q[3] = q[6] = 0.5;
+  EXPECT_DOUBLE_EQ((jointReduction(C, StateConvention::representative) * q)[0], 0.8);
+  EXPECT_DOUBLE_EQ((jointReduction(C, StateConvention::mean) * q)[0], 0.65);
+}
+
 TEST(DoFConfig, BadCouplingMatricesAreNamed) {
   EXPECT_EQ(checkCouplingMatrix(Eigen::MatrixXd::Ones(16, 3)).front(),
             "C_U has 16 rows; it needs one per joint (17)");
