@@ -42,11 +42,14 @@ const char* kUsage =
     "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
     "      T seconds on instead of frames spread over the episode.\n"
     "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
+    "                          [--runs-per-task G]\n"
     "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
     "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), N processes at\n"
     "      a time (default: one per core). The same command again skips finished runs and\n"
     "      resumes the others; DIR/status.json tells how far it is. --slurm-script writes\n"
-    "      DIR/sweep.sbatch, a Slurm array job of one task per run; --task K runs run K only.\n"
+    "      DIR/sweep.sbatch, a Slurm array job of one task per G runs (default: the sweep\n"
+    "      file's slurm.runs_per_task, else 1); --task K runs array task K's runs only,\n"
+    "      K*G to K*G+G-1, one after another.\n"
     "  skygraph-run summarize DIR\n"
     "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
@@ -117,6 +120,7 @@ struct Args {
   double sheet_from = -1;
   int jobs = 0;
   long task = -1;
+  long runs_per_task = 0;
   bool slurm_script = false;
 };
 
@@ -164,6 +168,11 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       if (!parseLong(value, 0, n))
         return "--task needs a whole number >= 0, not '" + escapeControl(value) + "'";
       r.task = n;
+    } else if (name == "--runs-per-task") {
+      if (!parseLong(value, 1, kMaxRunsPerTask, n))
+        return "--runs-per-task needs a whole number from 1 to " + std::to_string(kMaxRunsPerTask) +
+               ", not '" + escapeControl(value) + "'";
+      r.runs_per_task = n;
     } else if (name == "--jobs") {
       if (!parseLong(value, 1, 4096, n))
         return "--jobs needs a whole number from 1 to 4096, not '" + escapeControl(value) + "'";
@@ -307,9 +316,16 @@ int main(int argc, char** argv) {
     return render::renderRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "sweep") {
-    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script"}, args); !e.empty())
+    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script", "--runs-per-task"},
+                           args);
+        !e.empty())
       return usage(e);
     if (args.positional.size() != 1) return usage("sweep needs exactly one sweep FILE");
+    if (args.slurm_script && args.task >= 0)
+      return usage("--slurm-script writes the script; --task runs one of its array tasks: not both");
+    if (args.runs_per_task > 0 && !args.slurm_script && args.task < 0)
+      return usage("--runs-per-task groups runs into Slurm array tasks: give it with "
+                   "--slurm-script or --task");
     Sweep sweep;
     if (Problems p = readSweepFile(args.positional[0], registry, sweep); !p.empty()) {
       std::cerr << formatProblems(p);
@@ -321,6 +337,7 @@ int main(int argc, char** argv) {
     o.run_binary = selfPath(argv[0]);
     o.progress = isatty(STDOUT_FILENO) && args.task < 0;
     o.task = args.task;
+    o.runs_per_task = args.runs_per_task;
     if (args.slurm_script) return writeSlurmScript(args.positional[0], sweep, o, std::cout, std::cerr);
     return runSweep(args.positional[0], sweep, o, std::cout, std::cerr);
   }

@@ -7,6 +7,7 @@
 #include "engine/file/graph_file.h"
 #include "engine/file/input_file.h"
 #include "engine/file/json_source.h"
+#include "engine/sweep/slurm_time.h"
 
 namespace skygraph {
 
@@ -242,6 +243,39 @@ void readClaims(Reader& r, const Json& list, Sweep& s) {
   }
 }
 
+// What each Slurm array task asks for: one run's time and memory, and how many runs it runs.
+void readSlurm(Reader& r, const Json& sl, Sweep& s) {
+  if (!sl.is_object()) {
+    r.problem("/slurm", "\"slurm\" is an object with \"time\", \"memory\" and \"runs_per_task\"");
+    return;
+  }
+  for (const auto& [key, v] : sl.items())
+    if (key != "time" && key != "memory" && key != "runs_per_task")
+      r.problem("/slurm/" + pointerToken(key),
+                "unknown key \"" + key + "\" (\"slurm\" has time, memory, runs_per_task)");
+  std::string time;
+  if (r.text(sl, "/slurm", "time", time, false) && sl.contains("time") &&
+      !parseSlurmTime(time, s.slurm_time_s))
+    r.problem("/slurm/time", "\"time\" is one run's time limit as sbatch --time reads it "
+                             "(M, M:S, H:M:S, D-H, D-H:M, D-H:M:S; more than 0, at most a year), "
+                             "not '" + time + "'");
+  if (r.text(sl, "/slurm", "memory", s.slurm_memory, false) && sl.contains("memory")) {
+    const std::string& m = s.slurm_memory;
+    const size_t digits = m.find_first_not_of("0123456789");
+    const bool unit = digits + 1 == m.size() && std::string("KMGT").find(m.back()) != std::string::npos;
+    if (m.empty() || m.size() > 12 || digits == 0 || (digits != std::string::npos && !unit))
+      r.problem("/slurm/memory", "\"memory\" is one run's memory as sbatch --mem reads it: a whole "
+                                 "number of megabytes, or one with K, M, G or T after it, not '" + m + "'");
+  }
+  if (const Json* g = r.member(sl, "/slurm", "runs_per_task", false)) {
+    if (!g->is_number_integer() || g->get<long long>() < 1 || g->get<long long>() > kMaxRunsPerTask)
+      r.problem("/slurm/runs_per_task", "\"runs_per_task\" must be a whole number from 1 to " +
+                                            std::to_string(kMaxRunsPerTask) + ", not " + g->dump());
+    else
+      s.slurm_runs_per_task = static_cast<long>(g->get<long long>());
+  }
+}
+
 }  // namespace
 
 Problems parseSweep(std::string_view text, const std::string& label, const fs::path& base,
@@ -302,13 +336,7 @@ Problems parseSweep(std::string_view text, const std::string& label, const fs::p
     }
   }
   if (const Json* c = r.member(j, "", "claims", false); c && s.episodes > 0) readClaims(r, *c, s);
-  if (const Json* sl = r.member(j, "", "slurm", false)) {
-    if (!sl->is_object()) r.problem("/slurm", "\"slurm\" is an object with \"time\" and \"memory\"");
-    else {
-      r.text(*sl, "/slurm", "time", s.slurm_time, false);
-      r.text(*sl, "/slurm", "memory", s.slurm_memory, false);
-    }
-  }
+  if (const Json* sl = r.member(j, "", "slurm", false)) readSlurm(r, *sl, s);
   return problems;
 }
 

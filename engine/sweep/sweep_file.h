@@ -46,12 +46,15 @@ struct Sweep {
   std::vector<std::pair<long, long>> windows;  // summary windows, episodes inclusive
   double filter_episodes = 0;  // time constant of the thesis's low-pass filter; 0: none
   std::vector<SweepClaim> claims;
-  std::string slurm_time = "24:00:00";  // per run
+  long slurm_time_s = 24 * 3600;  // per run
   std::string slurm_memory = "2G";
+  long slurm_runs_per_task = 1;  // runs one array task runs in turn
   Json source;  // the file's JSON, as written into the sweep's directory
 };
 
 constexpr int kSweepFormatVersion = 1;
+// Runs per Slurm array task, at most: the task's time request is this many runs' times.
+constexpr long kMaxRunsPerTask = 100000;
 
 // Reads and checks `file`: its shape, and that every condition's graph loads with its `set`
 // values (a name the graph lacks, a value of the wrong type). Graph paths are relative to the

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -22,6 +23,7 @@
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
 #include "engine/run/runner.h"
+#include "engine/sweep/slurm_time.h"
 
 namespace skygraph {
 
@@ -34,6 +36,10 @@ void onSignal(int) { g_stop.fetch_add(1); }
 
 fs::path sweepDir(const fs::path& file, const SweepOptions& o) {
   return o.out_dir.empty() ? fs::path("sweeps") / fs::path(file).stem().stem() : o.out_dir;
+}
+
+long runsPerTask(const Sweep& s, const SweepOptions& o) {
+  return o.runs_per_task > 0 ? o.runs_per_task : s.slurm_runs_per_task;
 }
 
 struct Run {
@@ -189,36 +195,43 @@ int writeSlurmScript(const fs::path& file, const Sweep& s, const SweepOptions& o
     return 2;
   }
   ::close(lock);
-  const size_t runs = s.conditions.size() * s.seeds.size();
+  const long runs = static_cast<long>(s.conditions.size() * s.seeds.size());
+  // A task runs its runs in turn, so it asks for the time of as many runs as the fullest task has.
+  const long per_task = std::min(runsPerTask(s, o), runs);
+  const long tasks = (runs + per_task - 1) / per_task;
   std::string name;
   for (char c : s.name) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   std::ostringstream sh;
   sh << "#!/bin/bash\n"
      << "#SBATCH --job-name=" << name.substr(0, 40) << "\n"
-     << "#SBATCH --array=0-" << runs - 1 << "\n"
+     << "#SBATCH --array=0-" << tasks - 1 << "\n"
      << "#SBATCH --ntasks=1\n"
      << "#SBATCH --cpus-per-task=1\n"
-     << "#SBATCH --time=" << s.slurm_time << "\n"
+     << "#SBATCH --time=" << formatSlurmTime(s.slurm_time_s * per_task) << "\n"
      << "#SBATCH --mem=" << s.slurm_memory << "\n"
      << "#SBATCH --output=" << (dir / "slurm-%A_%a.out").string() << "\n"
      << "# " << s.name << ": " << runs << " runs (" << s.conditions.size() << " conditions x "
-     << s.seeds.size() << " seeds), one array task each, written by skygraph-run sweep "
-     << "--slurm-script.\n"
+     << s.seeds.size() << " seeds), " << per_task << " per array task (" << tasks
+     << " tasks), written by skygraph-run sweep --slurm-script.\n"
+     << "# Array task K runs runs K*" << per_task << " to K*" << per_task << "+" << per_task - 1
+     << (runs % per_task ? " (the last task the " + std::to_string(runs % per_task) + " left)" : "")
+     << " one after another, so --time is the sweep file's time per run ("
+     << formatSlurmTime(s.slurm_time_s) << ") x " << per_task << ".\n"
      << "# Submit it as it is: sbatch " << (dir / "sweep.sbatch").string() << "\n"
      << "# A task that ran out of time resumes from its newest checkpoint when the script is\n"
      << "# submitted again; finished runs are skipped. Then: skygraph-run summarize "
      << dir.string() << "\n"
      << "exec " << quoted(fs::absolute(o.run_binary).string()) << " sweep "
      << quoted(fs::absolute(file).string()) << " --out " << quoted(dir.string())
-     << " --task \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job: submit it with "
+     << " --runs-per-task " << per_task << " --task \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job: submit it with "
         "sbatch}\"\n";
   if (const std::string e = writeFileAtomically(dir / "sweep.sbatch", sh.str()); !e.empty()) {
     err << "error: " << escapeControl(e) << "\n";
     return 3;
   }
   ::chmod((dir / "sweep.sbatch").c_str(), 0755);
-  out << "wrote " << (dir / "sweep.sbatch").string() << ": " << runs
-      << " array tasks; submit it with sbatch\n";
+  out << "wrote " << (dir / "sweep.sbatch").string() << ": " << tasks << " array tasks of "
+      << per_task << (per_task == 1 ? " run" : " runs") << "; submit it with sbatch\n";
   return 0;
 }
 
@@ -226,10 +239,16 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
              std::ostream& err) {
   const fs::path dir = sweepDir(file, o);
   const long runs = static_cast<long>(s.conditions.size() * s.seeds.size());
-  if (o.task >= runs) {
-    err << "error: --task " << o.task << ": the sweep has runs 0-" << runs - 1 << "\n";
+  const long per_task = runsPerTask(s, o);
+  const long tasks = (runs + per_task - 1) / per_task;
+  if (o.task >= tasks) {
+    err << "error: --task " << o.task << ": the sweep's array tasks are 0-" << tasks - 1 << " ("
+        << runs << " runs, " << per_task << " per task)\n";
     return 2;
   }
+  // The task's runs: [first, end) in the order conditions x seeds.
+  const long first = o.task >= 0 ? o.task * per_task : 0;
+  const long end = o.task >= 0 ? std::min(first + per_task, runs) : runs;
   std::string error;
   const int lock = takeDirectory(dir, file, s, o.task >= 0, error);
   if (lock < 0) {
@@ -246,7 +265,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
   long index = -1;
   for (const SweepCondition& c : s.conditions)
     for (std::uint64_t seed : s.seeds) {
-      if (o.task >= 0 && ++index != o.task) continue;
+      if (++index < first || index >= end) continue;
       Run r{&c, seed, runPath(dir, c, seed)};
       ++total;
       if (newestCheckpoint(r.dir) >= s.episodes) {
@@ -257,10 +276,16 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
       fs::create_directories(r.dir.parent_path(), ec);
       pending.push_back(std::move(r));
     }
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  // An array task has one CPU (the script's --cpus-per-task): its runs go in turn.
+  const int jobs = o.jobs > 0      ? o.jobs
+                   : o.task >= 0 ? 1
+                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   out << "sweep '" << escapeControl(s.name) << "': " << total << " runs (" << s.conditions.size()
       << " conditions x " << s.seeds.size() << " seeds, " << s.episodes << " episodes each), "
       << done << " done already, " << jobs << " at a time, in " << dir.string() << "\n";
+  if (o.task >= 0)
+    out << "array task " << o.task << " of " << tasks << ": runs " << first << "-" << end - 1
+        << " of 0-" << runs - 1 << "\n";
 
   g_stop.store(0);
   struct sigaction sa {}, old_int {}, old_term {};

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/run/episodes_csv.h"
+#include "engine/sweep/slurm_time.h"
 #include "engine/sweep/sweep_summary.h"
 #include "tests/support/cli.h"
 
@@ -78,6 +79,14 @@ TEST(Sweep, BadFilesAreRefusedNamingFileLineAndColumn) {
       {head + cond + R"(, "colour": 1})", "unknown key \"colour\""},
       {R"({"skygraph": 1, "nodes": []})", "\"skygraph_sweep\": 1 is missing"},
       {"{\"skygraph_sweep\": 1,\n  \"name\": }", ":2:11:"},
+      {head + cond + ",\n \"slurm\": {\"runs_per_task\": 0}}",
+       ":2:29: \"runs_per_task\" must be a whole number from 1 to 100000, not 0"},
+      {head + cond + ",\n \"slurm\": {\"runs_per_task\": 2.5}}", ":2:29: \"runs_per_task\" must be"},
+      {head + cond + ",\n \"slurm\": {\"time\": \"1:75:00\"}}",
+       ":2:20: \"time\" is one run's time limit as sbatch --time reads it"},
+      {head + cond + R"(, "slurm": {"time": "0"}})", "not '0'"},
+      {head + cond + R"(, "slurm": {"memory": "2GB"}})", "\"memory\" is one run's memory"},
+      {head + cond + R"(, "slurm": {"runs": 2}})", "unknown key \"runs\" (\"slurm\" has time, memory, runs_per_task)"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const fs::path f = writeFile(dir, "case" + std::to_string(i) + ".sweep.json", cases[i].text);
@@ -272,37 +281,58 @@ TEST(Sweep, SummaryNumbersAreThoseOfTheRunsFiles) {
   EXPECT_EQ(runCli({"summarize", dir.string()}).code, 2);  // no sweep there
 }
 
+// The runs each array task leaves in `out`, in the sweep's order (conditions, then seeds).
+std::vector<std::string> runsIn(const fs::path& out) {
+  std::vector<std::string> found;
+  for (const char* cond : {"alpha-0.05", "alpha-0.2", "noslip"})
+    for (const char* seed : {"seed-1", "seed-2", "seed-3"})
+      if (fs::exists(out / cond / seed / "episodes.csv")) found.push_back(std::string(cond) + "/" + seed);
+  return found;
+}
+
+std::string arrayTask(const fs::path& script, int k) {
+  return "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + test::shellQuote(script.string()) +
+         " > /dev/null 2>&1";
+}
+
 TEST(Sweep, TheSlurmScriptsTasksGiveTheLocalSweepsRuns) {
   const fs::path dir = test::freshDir("sweep-slurm");
   const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30, R"(,
-  "slurm": {"time": "00:10:00", "memory": "500M"})"));
+  "slurm": {"time": "00:10:00", "memory": "500M", "runs_per_task": 2})"));
   const fs::path out = dir / "cluster";
   auto w = runCli({"sweep", file.string(), "--out", out.string(), "--slurm-script"});
   ASSERT_EQ(w.code, 0) << w.err;
-  const std::string script = test::readText(out / "sweep.sbatch");
+  EXPECT_NE(w.out.find("5 array tasks of 2 runs"), std::string::npos) << w.out;
+  const fs::path script = out / "sweep.sbatch";
+  std::string text = test::readText(script);
+  // 9 runs, 2 a task: 5 tasks, each asking for two runs' time.
   for (const std::string& line :
-       {std::string("#SBATCH --array=0-8\n"), std::string("#SBATCH --time=00:10:00\n"),
-        std::string("#SBATCH --mem=500M\n"), "#SBATCH --output=" + out.string() + "/slurm-%A_%a.out\n"})
-    EXPECT_NE(script.find(line), std::string::npos) << line << script;
-  EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
+       {std::string("#SBATCH --array=0-4\n"), std::string("#SBATCH --time=00:20:00\n"),
+        std::string("#SBATCH --mem=500M\n"), "#SBATCH --output=" + out.string() + "/slurm-%A_%a.out\n",
+        std::string("9 runs (3 conditions x 3 seeds), 2 per array task (5 tasks)"),
+        std::string("--time is the sweep file's time per run (00:10:00) x 2."),
+        std::string(" --runs-per-task 2 --task \"${SLURM_ARRAY_TASK_ID")})
+    EXPECT_NE(text.find(line), std::string::npos) << line << text;
+  EXPECT_EQ(text.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_FALSE(fs::exists(out / "noslip")) << "writing the script runs nothing";
-  // A real Slurm needs slurmctld, slurmd and munge running; where they are not, each array
-  // task's command runs in turn, as the array job would run it.
-  if (std::system("command -v sbatch > /dev/null 2>&1") == 0)
-    std::printf("sbatch is installed, but this test does not start a Slurm: tasks run in turn\n");
-  else
-    std::printf("Slurm is not installed here: running each array task in turn\n");
-  for (int k = 0; k < 9; ++k) {
-    const std::string cmd = "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " +
-                            test::shellQuote((out / "sweep.sbatch").string()) + " > /dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << "task " << k;
+  // Each array task's command in turn, as the array job runs it (tests/cluster/slurm_sweep.sh
+  // submits such a script to a Slurm started on this machine); each runs its own runs only.
+  const std::vector<std::vector<std::string>> runs_after = {
+      {"alpha-0.05/seed-1", "alpha-0.05/seed-2"},
+      {"alpha-0.05/seed-1", "alpha-0.05/seed-2", "alpha-0.05/seed-3", "alpha-0.2/seed-1"}};
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(std::system(arrayTask(script, k).c_str()), 0) << "task " << k;
+    if (k < 2) {
+      EXPECT_EQ(runsIn(out), runs_after[k]) << "after task " << k;
+    }
   }
-  EXPECT_NE(std::system(("bash " + test::shellQuote((out / "sweep.sbatch").string()) +
-                         " > /dev/null 2>&1").c_str()),
-            0) << "outside an array job the script refuses";
-  auto past = runCli({"sweep", file.string(), "--out", out.string(), "--task", "9"});
+  EXPECT_EQ(runsIn(out).size(), 9u);
+  EXPECT_NE(std::system(("bash " + test::shellQuote(script.string()) + " > /dev/null 2>&1").c_str()), 0)
+      << "outside an array job the script refuses";
+  auto past = runCli({"sweep", file.string(), "--out", out.string(), "--task", "5"});
   EXPECT_EQ(past.code, 2);
-  EXPECT_NE(past.err.find("--task 9: the sweep has runs 0-8"), std::string::npos) << past.err;
+  EXPECT_NE(past.err.find("--task 5: the sweep's array tasks are 0-4 (9 runs, 2 per task)"),
+            std::string::npos) << past.err;
   const fs::path local = dir / "local";
   ASSERT_EQ(runCli({"sweep", file.string(), "--jobs", "2", "--out", local.string()}).code, 0);
   for (const char* cond : {"alpha-0.05", "alpha-0.2", "noslip"})
@@ -311,6 +341,56 @@ TEST(Sweep, TheSlurmScriptsTasksGiveTheLocalSweepsRuns) {
       EXPECT_EQ(csvWithoutWallTime(out / cond / seed), csvWithoutWallTime(local / cond / seed)) << cond << seed;
     }
   EXPECT_EQ(runCli({"summarize", out.string()}).code, 0);
+
+  // --runs-per-task over the file's: 4 a task, the last task holding the one left.
+  w = runCli({"sweep", file.string(), "--out", out.string(), "--slurm-script", "--runs-per-task", "4"});
+  ASSERT_EQ(w.code, 0) << w.err;
+  text = test::readText(script);
+  for (const char* line : {"#SBATCH --array=0-2\n", "#SBATCH --time=00:40:00\n", " --runs-per-task 4 --task "})
+    EXPECT_NE(text.find(line), std::string::npos) << line << text;
+  auto last = runCli({"sweep", file.string(), "--out", out.string(), "--runs-per-task", "4", "--task", "2"});
+  EXPECT_EQ(last.code, 0) << last.err;
+  EXPECT_NE(last.out.find("1 runs (3 conditions x 3 seeds, 30 episodes each), 1 done already"),
+            std::string::npos) << last.out;
+  EXPECT_NE(last.out.find("array task 2 of 3: runs 8-8 of 0-8"), std::string::npos) << last.out;
+  // More runs a task than the sweep has: one task of all 9, asking for 9 runs' time.
+  w = runCli({"sweep", file.string(), "--out", out.string(), "--slurm-script", "--runs-per-task", "200"});
+  ASSERT_EQ(w.code, 0) << w.err;
+  text = test::readText(script);
+  for (const char* line : {"#SBATCH --array=0-0\n", "#SBATCH --time=01:30:00\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << text;
+
+  for (const auto& [args, expect] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--runs-per-task", "0", "--slurm-script"}, "--runs-per-task needs a whole number from 1 to 100000, not '0'"},
+           {{"--runs-per-task", "2"}, "--runs-per-task groups runs into Slurm array tasks"},
+           {{"--slurm-script", "--task", "0"}, "not both"}}) {
+    std::vector<std::string> all = {"sweep", file.string(), "--out", out.string()};
+    all.insert(all.end(), args.begin(), args.end());
+    auto r = runCli(all);
+    EXPECT_EQ(r.code, 2) << expect;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+  }
+}
+
+TEST(Sweep, SlurmTimesReadAndWrittenAsSbatchDoes) {
+  const std::vector<std::pair<std::string, long>> good = {
+      {"90", 5400}, {"5:30", 330}, {"1:02:03", 3723}, {"2-3", 2 * 86400 + 3 * 3600},
+      {"1-00:30", 86400 + 1800}, {"1-2:03:04", 86400 + 7384}, {"00:10:00", 600}};
+  for (const auto& [text, seconds] : good) {
+    long s = 0;
+    EXPECT_TRUE(parseSlurmTime(text, s)) << text;
+    EXPECT_EQ(s, seconds) << text;
+  }
+  for (const char* bad : {"", "0", "00:00:00", "1:60", "1:00:60", "1-24", "1-2:60", "a", "1::2",
+                          "1:2:3:4", "-1", "1-", "366-0", "INFINITE", "12345678"}) {
+    long s = -7;
+    EXPECT_FALSE(parseSlurmTime(bad, s)) << bad;
+    EXPECT_EQ(s, -7) << bad;
+  }
+  EXPECT_EQ(formatSlurmTime(600), "00:10:00");
+  EXPECT_EQ(formatSlurmTime(23 * 3600 + 59 * 60 + 59), "23:59:59");
+  EXPECT_EQ(formatSlurmTime(86400), "1-00:00:00");
+  EXPECT_EQ(formatSlurmTime(100 * 86400 + 3723), "100-01:02:03");
 }
 
 TEST(Sweep, LowPassAndTQuantiles) {
