@@ -20,6 +20,14 @@ skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
 
 add_subdirectory(bench)
 
+# A sweep's Slurm script run by a Slurm this test starts on localhost (or, where none can be
+# started, each array task in turn). Its own waits end well before the timeout, so its trap
+# always stops the daemons.
+add_test(NAME cluster.slurm_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_sweep.sh
+                 $<TARGET_FILE:skygraph-run> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cluster.slurm_sweep PROPERTIES TIMEOUT 300)
+
 # The app's QtTest suites, one executable per file, on Qt's offscreen platform.
 if(SKYGRAPH_BUILD_APP)
   file(GLOB_RECURSE app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
