@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # A sweep's Slurm script submitted to a real Slurm started here on localhost (munged, slurmctld,
-# slurmd, all on a configuration in a temporary folder): every run must finish, and every run's
+# slurmd, all on a configuration in a temporary folder), cancelled in the middle of its runs as
+# a time limit would stop it, and submitted again: every run must then finish, and every run's
 # episodes.csv (all columns but wall_time) must equal a local `skygraph-run sweep` of the same
 # file. Where Slurm cannot be started here (not installed, not root, a daemon that fails), it
-# says why and runs each array task's command in turn instead, as the array job would, with the
-# same checks. The daemons are stopped on every way out.
+# says why and does the same with each array task's command, as the array job would run it.
+# The daemons are stopped on every way out.
 #
 #   bash tests/cluster/slurm_sweep.sh SKYGRAPH_RUN SOURCE_DIR
 # SKYGRAPH_TEST_NO_SLURM=1 takes the second way on purpose.
@@ -18,6 +19,7 @@ tmp=$(mktemp -d /tmp/skygraph-slurm.XXXXXX)
 chmod 755 "$tmp"
 export SLURM_CONF=$tmp/slurm.conf
 job=""
+task_pids=()
 
 say() { printf '%s\n' "$*"; }
 elapsed() { awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f s", b - a }'; }
@@ -42,6 +44,7 @@ stop_daemon() {
 cleanup() {
   local code=$?
   set +e
+  for pid in "${task_pids[@]}"; do kill -TERM "$pid" 2>/dev/null && wait "$pid"; done
   if [ -n "$job" ]; then
     # Jobs first, so that no slurmstepd outlives its slurmd.
     scancel "$job" 2>/dev/null
@@ -148,7 +151,9 @@ without_wall_time() {
              print line }' "$1"
 }
 
-# Maze2D, 2 conditions x 2 seeds x 20 episodes, 2 runs a task: a 2-task array.
+# Maze2D, 2 conditions x 2 seeds x 2000 episodes (a second or two a run), 2 runs a task: a
+# 2-task array whose runs are long enough to be stopped in the middle and resumed.
+episodes=2000
 sweep=$tmp/maze.sweep.json
 cat > "$sweep" <<EOF
 {
@@ -159,8 +164,8 @@ cat > "$sweep" <<EOF
     {"id": "r-16", "graph": "$source_dir/graphs/maze2d/radial.json", "set": {"directions": 16}}
   ],
   "seeds": [1, 2],
-  "episodes": 20,
-  "checkpoint_every": 5,
+  "episodes": $episodes,
+  "checkpoint_every": 100,
   "slurm": {"time": "00:05:00", "memory": "100M", "runs_per_task": 2}
 }
 EOF
@@ -171,32 +176,83 @@ tasks=2
 grep -qx '#SBATCH --array=0-1' "$script"
 grep -qx '#SBATCH --time=00:10:00' "$script"
 
+last_checkpoint=$(printf 'episode-%08d.json' "$episodes")
+runs_done() {
+  local n=0 f
+  for f in "$cluster"/*/seed-*/checkpoints/"$last_checkpoint"; do [ -e "$f" ] && n=$((n + 1)); done
+  echo "$n"
+}
+
+# Until task 0's first run is past episode 100: the time to stop the job, as a time limit would.
+wait_mid_run() {
+  local csv=$cluster/dcob/seed-1/episodes.csv
+  for _ in $(seq 600); do
+    [ -e "$csv" ] && [ "$(wc -l < "$csv")" -gt 101 ] && return 0
+    sleep 0.1
+  done
+  say "task 0's first run did not reach episode 100 in 60 s"
+  return 1
+}
+
+stopped_with_runs_left() {
+  local done_now
+  done_now=$(runs_done)
+  [ "$done_now" -lt 4 ] || { say "every run was done before the job was stopped"; return 1; }
+  say "stopped after $(elapsed) with $done_now of 4 runs done; now again, to resume"
+}
+
+# Until the job has left the queue (at most 120 s).
+wait_job() {
+  for _ in $(seq 1200); do
+    [ -z "$(squeue -h -j "$1" 2>/dev/null)" ] && return 0
+    sleep 0.1
+  done
+  say "job $1 still queued or running after 120 s"
+  return 1
+}
+
+# Finished jobs stay in slurmctld's memory (MinJobAge, 300 s), so each task's end is known
+# without accounting.
+task_states() {
+  scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]* .*ExitCode=[0-9:]*' |
+    sed 's/JobState=\([A-Z_]*\) .*ExitCode=\([0-9:]*\)/\1 \2/' | sort | uniq -c | xargs
+}
+
 why="SKYGRAPH_TEST_NO_SLURM=1"
 if [ "${SKYGRAPH_TEST_NO_SLURM:-0}" != 1 ] && why=$(start_slurm); then
   say "Slurm is up on localhost after $(elapsed) ($(sinfo -V))"
   job=$(sbatch --parsable "$script")
   job=${job%%;*}
   say "submitted array job $job"
-  for _ in $(seq 1200); do
-    [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
-    sleep 0.1
-  done
-  [ -z "$(squeue -h -j "$job")" ] || { say "job $job still queued or running after 120 s"; exit 1; }
-  # Finished jobs stay in slurmctld's memory (MinJobAge, 300 s), so each task's end is known
-  # without accounting.
-  states=$(scontrol -o show job "$job" | grep -o 'JobState=[A-Z_]* .*ExitCode=[0-9:]*' |
-           sed 's/JobState=\([A-Z_]*\) .*ExitCode=\([0-9:]*\)/\1 \2/' | sort | uniq -c)
-  say "array tasks after $(elapsed): $states"
+  wait_mid_run
+  scancel "$job"
+  wait_job "$job"
+  say "job $job's tasks: $(task_states "$job")"
+  stopped_with_runs_left
+  job=$(sbatch --parsable "$script")
+  job=${job%%;*}
+  say "submitted array job $job"
+  wait_job "$job"
+  say "job $job's tasks after $(elapsed): $(task_states "$job")"
   [ "$(scontrol -o show job "$job" | grep -c 'JobState=COMPLETED .*ExitCode=0:0')" -eq "$tasks" ] ||
     { say "not every array task completed with exit 0:"; scontrol -o show job "$job"; exit 1; }
   for k in $(seq 0 $((tasks - 1))); do
     grep -q "array task $k of $tasks: runs" "$cluster/slurm-${job}_$k.out" ||
       { say "task $k's output:"; cat "$cluster/slurm-${job}_$k.out"; exit 1; }
   done
-  say "REAL SLURM: the array job ran every task"
+  say "REAL SLURM: the array job, stopped and submitted again, ran every task"
 else
   say "Slurm cannot run here: $why"
-  say "FALLBACK: each array task's command in turn, as the array job would run it"
+  say "FALLBACK: each array task's command, as the array job would run it"
+  for k in $(seq 0 $((tasks - 1))); do
+    SLURM_ARRAY_TASK_ID=$k bash "$script" > "$cluster/slurm-local_$k.out" 2>&1 &
+    task_pids+=($!)
+  done
+  wait_mid_run
+  kill -TERM "${task_pids[@]}"
+  for pid in "${task_pids[@]}"; do wait "$pid" || true; done
+  task_pids=()
+  stopped_with_runs_left
   for k in $(seq 0 $((tasks - 1))); do
     SLURM_ARRAY_TASK_ID=$k bash "$script" > "$cluster/slurm-local_$k.out" 2>&1 ||
       { say "task $k failed:"; cat "$cluster/slurm-local_$k.out"; exit 1; }
@@ -210,7 +266,7 @@ for cond in dcob r-16; do
   for seed in 1 2; do
     run=$cond/seed-$seed
     rows=$(($(wc -l < "$cluster/$run/episodes.csv") - 1))
-    [ "$rows" -eq 20 ] || { say "$run has $rows episodes, not 20"; exit 1; }
+    [ "$rows" -eq "$episodes" ] || { say "$run has $rows episodes, not $episodes"; exit 1; }
     cmp <(without_wall_time "$cluster/$run/episodes.csv") \
         <(without_wall_time "$local_dir/$run/episodes.csv") ||
       { say "$run differs from the local sweep's"; exit 1; }
@@ -219,7 +275,7 @@ for cond in dcob r-16; do
 done
 # The sweep itself counts every run done, and the summary finds them all.
 again=$("$run_binary" sweep "$sweep" --out "$cluster")
-grep -q "4 runs (2 conditions x 2 seeds, 20 episodes each), 4 done already" <<< "$again" ||
+grep -q "4 runs (2 conditions x 2 seeds, $episodes episodes each), 4 done already" <<< "$again" ||
   { say "the sweep does not count every run done: $again"; exit 1; }
 "$run_binary" summarize "$cluster" > /dev/null
 say "$runs runs equal the local sweep's, all columns but wall_time ($(elapsed))"
