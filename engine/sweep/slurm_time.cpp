@@ -46,7 +46,8 @@ bool parseSlurmTime(const std::string& text, long& seconds) {
       return false;
     for (size_t i = 1; i < f.size(); ++i)
       if (f[i] >= 60) return false;
-    total = days[0] * 86400 + f[0] * 3600 + (f.size() > 1 ? f[1] * 60 : 0) + (f.size() > 2 ? f[2] : 0);
+    total =
+        days[0] * 86400 + f[0] * 3600 + (f.size() > 1 ? f[1] * 60 : 0) + (f.size() > 2 ? f[2] : 0);
   }
   if (total <= 0 || total > kMaxSlurmRunSeconds) return false;
   seconds = total;
@@ -57,7 +58,8 @@ std::string formatSlurmTime(long seconds) {
   char text[48];
   const long days = seconds / 86400, rest = seconds % 86400;
   if (days > 0)
-    std::snprintf(text, sizeof text, "%ld-%02ld:%02ld:%02ld", days, rest / 3600, rest / 60 % 60, rest % 60);
+    std::snprintf(text, sizeof text, "%ld-%02ld:%02ld:%02ld", days, rest / 3600, rest / 60 % 60,
+                  rest % 60);
   else
     std::snprintf(text, sizeof text, "%02ld:%02ld:%02ld", rest / 3600, rest / 60 % 60, rest % 60);
   return text;

@@ -223,7 +223,8 @@ int writeSlurmScript(const fs::path& file, const Sweep& s, const SweepOptions& o
      << dir.string() << "\n"
      << "exec " << quoted(fs::absolute(o.run_binary).string()) << " sweep "
      << quoted(fs::absolute(file).string()) << " --out " << quoted(dir.string())
-     << " --runs-per-task " << per_task << " --task \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job: submit it with "
+     << " --runs-per-task " << per_task
+     << " --task \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job: submit it with "
         "sbatch}\"\n";
   if (const std::string e = writeFileAtomically(dir / "sweep.sbatch", sh.str()); !e.empty()) {
     err << "error: " << escapeControl(e) << "\n";
@@ -277,9 +278,8 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
       pending.push_back(std::move(r));
     }
   // An array task has one CPU (the script's --cpus-per-task): its runs go in turn.
-  const int jobs = o.jobs > 0      ? o.jobs
-                   : o.task >= 0 ? 1
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = o.jobs > 0 ? o.jobs : o.task >= 0 ? 1 : cores;
   out << "sweep '" << escapeControl(s.name) << "': " << total << " runs (" << s.conditions.size()
       << " conditions x " << s.seeds.size() << " seeds, " << s.episodes << " episodes each), "
       << done << " done already, " << jobs << " at a time, in " << dir.string() << "\n";
