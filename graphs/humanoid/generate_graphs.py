@@ -24,10 +24,10 @@ KNEE = [-0.78 * PI, PI / 18]
 ANKLE = [-PI, PI]
 HIP_ROLL = [-0.5 * PI, PI / 9]
 SHOULDER_ROLL = [-0.99 * PI, PI / 12]
-LEG_FOLD = [-PI / 18, 0.5 * PI]  # hip u, knee -u, ankle u
 RANGES = {
     3: [ARM_PITCH, HIP, KNEE],  # the ankles (-u) have room for the whole knee range
-    4: [ARM_PITCH, ARM_PITCH, LEG_FOLD, LEG_FOLD],
+    # SkyAI's 4-DoF leg BFs span [-pi, pi], wider than the fold's joint ranges allow.
+    4: [ARM_PITCH, ARM_PITCH, [-PI, PI], [-PI, PI]],
     5: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE],
     6: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL],
     7: [ARM_PITCH, ELBOW, HIP, KNEE, ANKLE, HIP_ROLL, SHOULDER_ROLL],
@@ -122,7 +122,9 @@ def graph(cond, method, task, schedule="ch4"):
         {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005}},
         {"id": "robot", "type": "Humanoid", "params": {"start_pose": "lying" if lying else "standing"}},
         {"id": "dof", "type": "HumanoidDoF", "params": {"dof": n_d}},
-        {"id": "task", "type": "HumanoidTask", "params": {"task": task, "max_time": "$max_time"}},
+        # No extra penalty for an unstable simulation: the thesis has none (the episode just ends).
+        {"id": "task", "type": "HumanoidTask", "params": {"task": task, "max_time": "$max_time",
+                                                          "unstable_penalty": 0}},
         bf, act, q,
         {"id": "learner", "type": "QLambda", "params": {
             "gamma": 0.9, "lambda": 0.9, "alpha0": "$alpha0", "alpha_decay": 0.002,

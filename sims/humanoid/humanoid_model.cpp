@@ -296,13 +296,36 @@ void HumanoidModel::build() {
 void HumanoidModel::reset() { reset(Eigen::Isometry3d::Identity()); }
 
 void HumanoidModel::reset(const Eigen::Isometry3d& placement) {
+  reset(placement, Eigen::VectorXd::Zero(kJointCount));
+}
+
+void HumanoidModel::reset(const Eigen::Isometry3d& placement, const Eigen::VectorXd& q) {
+  if (q.size() != kJointCount)
+    throw std::invalid_argument("HumanoidModel::reset: expected 17 joint angles");
+  // Forward kinematics in the standing frame, where every link starts unrotated: a child is its
+  // parent's transform times the turn about its hinge's line (each parent comes first).
+  std::array<Eigen::Isometry3d, kLinkCount> pose;
+  pose.fill(Eigen::Isometry3d::Identity());
+  const auto joints = jointSpecs();
+  for (int j = 0; j < kJointCount; ++j) {
+    const JointSpec& js = joints[j];
+    const Eigen::Vector3d a = js.anchor + Eigen::Vector3d(0, 0, kRootHeight);
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.translate(a);
+    // ODE's hinge angle grows as the child turns backwards about the axis relative to the
+    // parent; the test of a posed reset reads the angles back.
+    turn.rotate(Eigen::AngleAxisd(-q[j], axisVector(js.axis)));
+    turn.translate(-a);
+    pose[js.child] = pose[js.parent] * turn;
+  }
   // The quick stepper shuffles its constraints with ODE's one global random stream; seeding it
   // here makes each episode a function of its commands alone, so a resumed run repeats exactly.
   dRandSetSeed(1);
-  dMatrix3 r;
-  toOde(placement.linear(), r);
   for (int i = 0; i < kLinkCount; ++i) {
-    const Eigen::Vector3d p = placement * standing_position_[i];
+    const Eigen::Isometry3d world = placement * pose[i];
+    const Eigen::Vector3d p = world * standing_position_[i];
+    dMatrix3 r;
+    toOde(world.linear(), r);
     dBodySetPosition(bodies_[i], p.x(), p.y(), p.z());
     dBodySetRotation(bodies_[i], r);
     dBodySetLinearVel(bodies_[i], 0, 0, 0);
@@ -312,7 +335,7 @@ void HumanoidModel::reset(const Eigen::Isometry3d& placement) {
     dBodyEnable(bodies_[i]);
   }
   dJointGroupEmpty(contacts_);
-  targets_.setZero();
+  targets_ = q;
   torques_.setZero();
   torque_mode_ = false;
   body_contact_ = head_contact_ = false;

@@ -91,6 +91,9 @@ class HumanoidModel {
   // The standing pose moved rigidly: `placement` maps the standing frame (origin on the ground
   // between the feet) to the world; the caller keeps the robot clear of the ground.
   void reset(const Eigen::Isometry3d& placement);
+  // A posed start: every joint at `joint_angles` (17 values; the PD targets too, so the pose
+  // holds), the whole moved by `placement` as above.
+  void reset(const Eigen::Isometry3d& placement, const Eigen::VectorXd& joint_angles);
 
   // PD mode: each joint servoes to its target (radians).
   void setTargets(const Eigen::VectorXd& q_target);

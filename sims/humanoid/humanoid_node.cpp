@@ -48,30 +48,38 @@ void HumanoidNode::publish() {
   head_contact_ = model_->headContact();
 }
 
-// Lying face down: the standing pose turned by +90 degrees about y (the front, +x, faces the
-// ground and the head points along +x, the crawling direction), its lowest point 1 mm above the
-// ground so it settles without a drop.
+// Lying face down, the head along +x (the crawling direction), its lowest point 1 mm above the
+// ground so that it settles without a drop. "lying" is SkyAI's 4-DoF start (humanoid01.md): the
+// body tilted 83.5 degrees, arms raised past the head and bent, knees bent; "lying_flat" the
+// standing pose turned by 90 degrees.
 void HumanoidNode::placeAtStart() {
   model_->reset();
-  if (start_pose() != "lying") return;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  if (start_pose() == "standing") return;
+  const bool flat = start_pose() == "lying_flat";
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(humanoid::kJointCount);
+  if (!flat) {
+    q[1] = q[4] = 2.596;    // shoulders
+    q[3] = q[6] = 0.432;    // elbows
+    q[9] = q[14] = -0.647;  // knees
+    q[10] = q[15] = 0.199;  // ankles
+  }
+  const double tilt = flat ? M_PI / 2 : 83.5 * M_PI / 180;
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  placement.linear() = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  model_->reset(placement, q);
   double lowest = std::numeric_limits<double>::infinity();
   for (const humanoid::Shape& s : model_->shapes()) {
-    const Eigen::Matrix3d Rs = R * s.rotation;
-    const Eigen::Vector3d c = R * s.position;
     double down = 0;  // how far the shape reaches below its center
     if (s.kind == humanoid::Shape::Kind::box)
-      down = 0.5 * (Rs.row(2).cwiseAbs().dot(s.size));
+      down = 0.5 * (s.rotation.row(2).cwiseAbs().dot(s.size));
     else if (s.kind == humanoid::Shape::Kind::capsule)
-      down = s.size[0] + 0.5 * s.size[1] * std::abs(Rs(2, 2));
+      down = s.size[0] + 0.5 * s.size[1] * std::abs(s.rotation(2, 2));
     else
       down = s.size[0];
-    lowest = std::min(lowest, c.z() - down);
+    lowest = std::min(lowest, s.position.z() - down);
   }
-  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
-  placement.linear() = R;
-  placement.translation() = Eigen::Vector3d(0, 0, 0.001 - lowest);
-  model_->reset(placement);
+  placement.pretranslate(Eigen::Vector3d(0, 0, 0.001 - lowest));
+  model_->reset(placement, q);
 }
 
 void HumanoidNode::onEpisodeStart(const EpisodeInfo&) {

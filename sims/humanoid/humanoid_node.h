@@ -32,9 +32,11 @@ class HumanoidNode final : public Module, public render::SceneSource {
                                   "joint torques, clipped at the limit.",
                                   {.choices = {"target", "torque"}}};
   Param<std::string> start_pose{this, "start_pose", "standing",
-                                "\"standing\" (crawling, turning) or \"lying\" face down, as the "
-                                "4-DoF crawling task begins (section 4.5.2).",
-                                {.choices = {"standing", "lying"}}};
+                                "\"standing\" (crawling, turning), or lying face down as the 4-DoF "
+                                "crawling task begins (section 4.5.2): \"lying\" in SkyAI's pose "
+                                "(body tilted 83.5 degrees, arms over the head, knees bent), "
+                                "\"lying_flat\" straight, the standing pose turned 90 degrees.",
+                                {.choices = {"standing", "lying", "lying_flat"}}};
   Param<double> torque_limit{this, "torque_limit", 10.5 * 9.8 / 100.0,
                              "Torque limit of every joint in Nm (thesis: 1.03), for the PD loop "
                              "and for direct torques alike.",

@@ -216,6 +216,36 @@ TEST(HumanoidModel, FilteredContactsSeeABodyOnTheGround) {
   EXPECT_LE(firsts[1] - firsts[0], 10);
 }
 
+// A posed reset puts every joint at its angle (read back through ODE's hinges), keeps the
+// links joined (each hinge anchor where both its bodies put it) and holds the pose.
+TEST(HumanoidModel, PosedResetPutsEveryJointAtItsAngle) {
+  HumanoidModel model;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
+  // SkyAI's 4-DoF lying pose (humanoid01.md) and a little of every other joint.
+  q[1] = q[4] = 2.596;
+  q[3] = q[6] = 0.432;
+  q[9] = q[14] = -0.647;
+  q[10] = q[15] = 0.199;
+  q[0] = 0.3;
+  q[2] = -0.4;
+  q[5] = 0.4;
+  q[7] = -0.2;
+  q[12] = 0.2;
+  q[8] = 0.5;
+  q[11] = 0.1;
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  placement.translate(Eigen::Vector3d(0, 0, 0.5));  // in the air, clear of the ground
+  model.reset(placement, q);
+  EXPECT_TRUE(model.jointAngles().isApprox(q, 1e-9)) << model.jointAngles().transpose();
+  EXPECT_TRUE(model.jointVelocities().isZero(1e-12));
+  const double z0 = model.bodyHeight();
+  model.step(0.05);
+  // Falling freely for 50 ms, it holds the pose (its PD targets are the pose).
+  EXPECT_NEAR(model.bodyHeight(), z0 - 0.5 * 9.8 * 0.05 * 0.05, 2e-3);
+  EXPECT_LT((model.jointAngles() - q).cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_FALSE(model.unstable());
+}
+
 TEST(HumanoidModel, TiltedBackwardFallsOver) {
   HumanoidModel model;
   Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -81,6 +83,45 @@ TEST(HumanoidNode, AnUnstableSimulationEndsTheEpisodeWithAWarningAndNoNaN) {
   ASSERT_FALSE(rec.events.empty());
   EXPECT_EQ(rec.events.front()["type"], "warning");
   EXPECT_EQ(rec.events.front()["module"], "robot");
+}
+
+// The 4-DoF start of SkyAI: lying face down in its pose, settled on the ground without a drop,
+// and lying there quietly for a second with the PD servos holding the pose.
+TEST(HumanoidNode, LyingStartIsSkyAIsPoseOnTheGround) {
+  NodeRegistry reg;
+  registerAllNodes(reg);
+  for (const char* pose : {"lying", "lying_flat"}) {
+    const std::string text = std::string(R"({"skygraph": 1, "nodes": [
+        {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005, "max_time": 1.0}},
+        {"id": "robot", "type": "Humanoid", "params": {"start_pose": ")") + pose + R"("}}],
+      "links": [{"from": "loop.episode_start", "to": "robot.episode_start"},
+                {"from": "loop.control_step", "to": "robot.control_step"},
+                {"from": "robot.end", "to": "loop.end_episode"}]})";
+    LoadResult r = loadGraphText(text, "lying.json", ".", reg);
+    ASSERT_TRUE(r.ok()) << formatProblems(r.problems);
+    r.graph->resetAll();
+    auto* robot = static_cast<HumanoidNode*>(r.graph->find("robot"));
+    const Eigen::VectorXd q0 = robot->model().jointAngles();
+    if (std::string(pose) == "lying") {
+      EXPECT_NEAR(q0[1], 2.596, 1e-9);
+      EXPECT_NEAR(q0[6], 0.432, 1e-9);
+      EXPECT_NEAR(q0[14], -0.647, 1e-9);
+      EXPECT_NEAR(q0[10], 0.199, 1e-9);
+    } else {
+      EXPECT_TRUE(q0.isZero(1e-9));
+    }
+    // The body's front (+x standing) faces the ground: tilted 83.5 (or 90) degrees about y.
+    const Eigen::VectorXd x0 = robot->model().state();
+    const Eigen::Quaterniond rot(x0[3], x0[4], x0[5], x0[6]);
+    const double tilt = std::string(pose) == "lying" ? 83.5 : 90.0;
+    EXPECT_NEAR(-(rot * Eigen::Vector3d::UnitX()).z(), std::sin(tilt * M_PI / 180), 1e-9);
+    const EpisodeResult e = static_cast<EpisodeLoop*>(r.graph->find("loop"))->runEpisode(0);
+    EXPECT_EQ(e.end_reason, "max_time") << pose;
+    const Eigen::VectorXd x = robot->model().state();
+    EXPECT_LT(x[2], 0.08) << pose << ": the body lies low";
+    EXPECT_LT((x.segment<2>(0) - x0.segment<2>(0)).norm(), 0.02) << pose << ": and stays put";
+    EXPECT_LT((robot->model().jointAngles() - q0).cwiseAbs().maxCoeff(), 0.1) << pose;
+  }
 }
 
 }  // namespace
