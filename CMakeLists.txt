@@ -49,6 +49,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
+# MPI sweeps (`skygraph-run sweep FILE --mpi`), on when MPI is found (Debian: libopenmpi-dev).
+enable_language(C)  # FindMPI checks its C component with the C compiler
+find_package(MPI COMPONENTS C QUIET)
+option(SKYGRAPH_MPI "Build MPI sweeps (skygraph-run sweep --mpi); needs MPI" ${MPI_C_FOUND})
+if(SKYGRAPH_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "SKYGRAPH_MPI is ON but no MPI was found: install libopenmpi-dev and openmpi-bin, or configure with -DSKYGRAPH_MPI=OFF")
+endif()
+
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(engine)

@@ -21,7 +21,16 @@ add_library(skygraph_engine
   run/runner.cpp
   run/core_nodes.cpp
   sweep/sweep_file.cpp
+  sweep/sweep_directory.cpp
+  sweep/run_transfer.cpp
   sweep/sweep_runner.cpp
   sweep/sweep_summary.cpp
 )
 target_link_libraries(skygraph_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+
+# Only with MPI: the rest of the engine (and the local sweep) builds without it.
+if(SKYGRAPH_MPI)
+  add_library(skygraph_sweep_mpi sweep/sweep_mpi.cpp)
+  target_link_libraries(skygraph_sweep_mpi PUBLIC skygraph_engine MPI::MPI_C)
+  target_compile_definitions(skygraph_sweep_mpi PUBLIC SKYGRAPH_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

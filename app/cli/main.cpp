@@ -17,6 +17,9 @@
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
+#ifdef SKYGRAPH_HAVE_MPI
+#include "engine/sweep/sweep_mpi.h"
+#endif
 #include "engine/sweep/sweep_summary.h"
 #include "nodes/register_all.h"
 #include "sims/render/render_run.h"
@@ -42,11 +45,15 @@ const char* kUsage =
     "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
     "      T seconds on instead of frames spread over the episode.\n"
     "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
+    "  mpirun -n K skygraph-run sweep FILE --mpi [--shared-fs] [--out DIR]\n"
     "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
     "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), N processes at\n"
     "      a time (default: one per core). The same command again skips finished runs and\n"
     "      resumes the others; DIR/status.json tells how far it is. --slurm-script writes\n"
     "      DIR/sweep.sbatch, a Slurm array job of one task per run; --task K runs run K only.\n"
+    "      --mpi: rank 0 keeps DIR and hands the runs to ranks 1..K-1, which send each run's\n"
+    "      files back at its checkpoints (no shared file system needed); --shared-fs: the\n"
+    "      ranks write DIR in place.\n"
     "  skygraph-run summarize DIR\n"
     "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
@@ -118,6 +125,8 @@ struct Args {
   int jobs = 0;
   long task = -1;
   bool slurm_script = false;
+  bool mpi = false;
+  bool shared_fs = false;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -144,6 +153,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
     }
     if (name == "--slurm-script") {
       r.slurm_script = true;
+      continue;
+    }
+    if (name == "--mpi" || name == "--shared-fs") {
+      (name == "--mpi" ? r.mpi : r.shared_fs) = true;
       continue;
     }
     if (!has_value) {
@@ -307,9 +320,27 @@ int main(int argc, char** argv) {
     return render::renderRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "sweep") {
-    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script"}, args); !e.empty())
+    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script", "--mpi", "--shared-fs"},
+                           args);
+        !e.empty())
       return usage(e);
     if (args.positional.size() != 1) return usage("sweep needs exactly one sweep FILE");
+    if (args.shared_fs && !args.mpi) return usage("--shared-fs goes with --mpi");
+    if (args.mpi && (args.jobs > 0 || args.task >= 0 || args.slurm_script))
+      return usage("--mpi runs one run per MPI rank: it takes no --jobs, --task or --slurm-script");
+    if (args.mpi) {
+#ifdef SKYGRAPH_HAVE_MPI
+      SweepOptions o;
+      o.out_dir = args.out;
+      // No progress line: mpirun gives every rank a terminal, also in a batch job's log.
+      return runMpiSweep(args.positional[0], registry, o, args.shared_fs, std::cout, std::cerr);
+#else
+      std::cerr << "error: --mpi: this skygraph-run was built without MPI; install Open MPI "
+                   "(Debian: openmpi-bin libopenmpi-dev) and rebuild with cmake "
+                   "-DSKYGRAPH_MPI=ON\n";
+      return kExitBadInput;
+#endif
+    }
     Sweep sweep;
     if (Problems p = readSweepFile(args.positional[0], registry, sweep); !p.empty()) {
       std::cerr << formatProblems(p);

@@ -91,6 +91,7 @@ struct Session {
   long checkpoint_every = 0;
   double wall_offset = 0;  // wall seconds of earlier sessions of this run
   bool progress = false;
+  std::function<void(long)> on_checkpoint;
 
   explicit Session(const NodeRegistry& r) : registry(r) {}
 
@@ -173,8 +174,10 @@ struct Session {
           return stopOnWriteError(e, kept ? &at_start : nullptr, out, err);
         ++done;
         last_return = r.total_return;
-        if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < target)
+        if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < target) {
           if (!writeCheckpoint(checkpoint(wall()), err)) return kExitRunFailed;
+          if (on_checkpoint) on_checkpoint(done);
+        }
         if (progress) {
           const auto now = clock::now();
           if (now - last_print > std::chrono::milliseconds(200) || done == target) {
@@ -273,6 +276,7 @@ int startRun(const RunOptions& o, const NodeRegistry& registry, std::ostream& ou
     return kExitBadInput;
   }
   s.progress = o.progress;
+  s.on_checkpoint = o.on_checkpoint;
   if (!s.findLoop(err)) return kExitBadInput;
 
   Json sets = Json::object();
@@ -345,7 +349,8 @@ std::string joinArguments(const Json& run) {
 }  // namespace
 
 int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
-              const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
+              const NodeRegistry& registry, std::ostream& out, std::ostream& err,
+              const std::function<void(long)>& on_checkpoint) {
   Session s(registry);
   std::string error;
   s.rec = std::make_unique<RunRecorder>(RunDirectory::forResume(path, error));
@@ -450,6 +455,7 @@ int resumeRun(const fs::path& path, std::optional<long> episodes, bool progress,
   s.checkpoint_every = static_cast<long>(every);
   s.rec->setKeepCheckpoints(static_cast<int>(keep));
   s.progress = progress;
+  s.on_checkpoint = on_checkpoint;
   try {
     s.graph = graphFromStructure(ck.at("structure"), registry, s.seed, error);
   } catch (const Json::exception& e) {

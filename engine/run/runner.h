@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -27,6 +28,9 @@ struct RunOptions {
   long max_modules = 1000000;          // see LoadOptions::max_modules
   bool progress = false;               // a progress line (for terminals)
   std::vector<std::string> arguments;  // recorded in run.json
+  // Called after each checkpoint of --checkpoint-every is written (episodes done): an MPI
+  // sweep's worker sends the run directory to rank 0 from here.
+  std::function<void(long)> on_checkpoint;
 };
 
 // The first SIGINT/SIGTERM ends the run after the current episode with a checkpoint; the second
@@ -39,7 +43,8 @@ int startRun(const RunOptions& options, const NodeRegistry& registry, std::ostre
              std::ostream& err);
 // `episodes`: the total to reach (default: the run's original target).
 int resumeRun(const std::filesystem::path& dir, std::optional<long> episodes, bool progress,
-              const NodeRegistry& registry, std::ostream& out, std::ostream& err);
+              const NodeRegistry& registry, std::ostream& out, std::ostream& err,
+              const std::function<void(long)>& on_checkpoint = {});
 
 // H:MM:SS, for the ETA of a progress line; "?" when not known.
 std::string hoursMinutesSeconds(double seconds);

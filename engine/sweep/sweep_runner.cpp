@@ -22,6 +22,7 @@
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
 #include "engine/run/runner.h"
+#include "engine/sweep/sweep_directory.h"
 
 namespace skygraph {
 
@@ -32,10 +33,6 @@ namespace {
 std::atomic<int> g_stop{0};
 void onSignal(int) { g_stop.fetch_add(1); }
 
-fs::path sweepDir(const fs::path& file, const SweepOptions& o) {
-  return o.out_dir.empty() ? fs::path("sweeps") / fs::path(file).stem().stem() : o.out_dir;
-}
-
 struct Run {
   const SweepCondition* condition = nullptr;
   std::uint64_t seed = 0;
@@ -43,46 +40,17 @@ struct Run {
   pid_t pid = -1;
 };
 
-// The episodes_done of the run's newest checkpoint, or -1 when it has none.
-long newestCheckpoint(const fs::path& dir) {
-  long best = -1;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.size() == 21 && n.rfind("episode-", 0) == 0 && n.substr(16) == ".json")
-      best = std::max(best, std::strtol(n.c_str() + 8, nullptr, 10));
-  }
-  return best;
-}
-
-// Rows written so far (for the progress line; a checkpoint may count fewer): the last row's
-// episode + 1, read from the file's tail, once a second for each run that goes on.
-long rowsWritten(const fs::path& dir) {
-  std::ifstream in(dir / "episodes.csv", std::ios::binary | std::ios::ate);
-  const std::streamoff size = in.tellg();
-  if (size <= 0) return 0;
-  const std::streamoff from = std::max<std::streamoff>(0, size - 256);
-  std::string tail(static_cast<size_t>(size - from), '\0');
-  in.seekg(from);
-  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
-  if (!tail.empty() && tail.back() == '\n') tail.pop_back();
-  const std::string last = tail.substr(tail.rfind('\n') + 1);
-  return std::isdigit(static_cast<unsigned char>(last[0])) ? std::atol(last.c_str()) + 1 : 0;
-}
-
 std::vector<std::string> arguments(const Run& r, const Sweep& s) {
   if (fs::exists(r.dir / "run.json") && newestCheckpoint(r.dir) >= 0)
     return {"resume", r.dir.string(), "--episodes", std::to_string(s.episodes)};
-  std::vector<std::string> a = {"run",         r.condition->graph.string(),
-                                "--seed",      std::to_string(r.seed),
-                                "--episodes",  std::to_string(s.episodes),
-                                "--out",       r.dir.string(),
-                                "--checkpoint-every", std::to_string(s.checkpoint_every)};
-  for (const auto& [k, v] : r.condition->sets) {
-    a.push_back("--set");
-    a.push_back(k + "=" + v);
-  }
-  return a;
+  return newRunArguments(s, *r.condition, r.seed, r.dir);
+}
+
+std::string readLog(const fs::path& log) {
+  std::ifstream in(log);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 // The run's own process, its stderr appended to `log` (many runs at once would mix on the
@@ -108,63 +76,6 @@ pid_t spawn(const fs::path& binary, const std::vector<std::string>& args, const 
   _exit(127);
 }
 
-std::string lastLine(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty() && line.rfind("  ", 0) != 0) last = line;
-  return last;
-}
-
-// Takes `dir` for this sweep: empty or new, or holding this same sweep; refused while another
-// sweep runs there. Returns the lock's descriptor, or -1 and the reason.
-int takeDirectory(const fs::path& dir, const fs::path& file, const Sweep& s, bool shared,
-                  std::string& error) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) {
-    error = "cannot make the sweep directory " + dir.string() + ": " + ec.message();
-    return -1;
-  }
-  const int lock = ::open((dir / "sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock < 0 || flock(lock, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
-    error = "another sweep is running in " + dir.string() + " (it holds sweep.lock)";
-    if (lock >= 0) ::close(lock);
-    return -1;
-  }
-  const Json plan = sweepPlan(s);
-  std::string text;
-  if (fs::exists(dir / "sweep.json")) {
-    const std::string e = readInputFile(dir / "sweep.json", kMaxInputFileBytes, text);
-    const Json held = e.empty() ? Json::parse(text, nullptr, false) : Json();
-    if (!held.is_object() || !held.contains("plan")) {
-      error = (dir / "sweep.json").string() + " cannot be read" + (e.empty() ? "" : ": " + e);
-    } else if (held["plan"] != plan) {
-      error = dir.string() + " holds another sweep ('" + held.value("name", std::string("?")) +
-              "', from " + held.value("file", std::string("?")) +
-              "): its conditions, seeds or episodes differ; choose another --out";
-    }
-  } else {
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().filename() != "sweep.lock") {
-        error = dir.string() + " is not empty and holds no sweep (it has '" +
-                e.path().filename().string() + "'); choose a new or an empty folder for --out";
-        break;
-      }
-    if (error.empty()) {
-      const Json held = {{"skygraph_sweep_dir", 1}, {"name", s.name},
-                         {"file", fs::absolute(file).string()}, {"plan", plan},
-                         {"source", s.source}};
-      error = writeFileAtomically(dir / "sweep.json", held.dump(2) + "\n");
-    }
-  }
-  if (!error.empty()) {
-    ::close(lock);
-    return -1;
-  }
-  return lock;
-}
-
 }  // namespace
 
 void requestSweepStop() { onSignal(SIGINT); }
@@ -181,9 +92,9 @@ std::string quoted(const std::string& s) {
 
 int writeSlurmScript(const fs::path& file, const Sweep& s, const SweepOptions& o,
                      std::ostream& out, std::ostream& err) {
-  const fs::path dir = fs::absolute(sweepDir(file, o));
+  const fs::path dir = fs::absolute(sweepDirectory(file, o.out_dir));
   std::string error;
-  const int lock = takeDirectory(dir, file, s, false, error);
+  const int lock = takeSweepDirectory(dir, file, s, false, error);
   if (lock < 0) {
     err << "error: " << escapeControl(error) << "\n";
     return 2;
@@ -224,14 +135,14 @@ int writeSlurmScript(const fs::path& file, const Sweep& s, const SweepOptions& o
 
 int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::ostream& out,
              std::ostream& err) {
-  const fs::path dir = sweepDir(file, o);
+  const fs::path dir = sweepDirectory(file, o.out_dir);
   const long runs = static_cast<long>(s.conditions.size() * s.seeds.size());
   if (o.task >= runs) {
     err << "error: --task " << o.task << ": the sweep has runs 0-" << runs - 1 << "\n";
     return 2;
   }
   std::string error;
-  const int lock = takeDirectory(dir, file, s, o.task >= 0, error);
+  const int lock = takeSweepDirectory(dir, file, s, o.task >= 0, error);
   if (lock < 0) {
     err << "error: " << escapeControl(error) << "\n";
     return 2;
@@ -269,38 +180,15 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
 
-  using steady = std::chrono::steady_clock;
-  const auto t0 = steady::now();
-  auto last_status = t0 - std::chrono::seconds(10);
   std::vector<Run> running;
   Json failures = Json::array();
   bool forwarded = false;
   size_t next = 0;
-  const size_t done_before = done;
-  auto status = [&](bool final) {
-    // Whole runs finished, and the rows of those still going.
+  SweepStatus status(s, dir, total, done, o.task < 0, o.progress);
+  auto report = [&](bool final) {
     long now_done = static_cast<long>(done) * s.episodes;
     for (const Run& r : running) now_done += rowsWritten(r.dir);
-    const double elapsed = std::chrono::duration<double>(steady::now() - t0).count();
-    const double rate =
-        (now_done - static_cast<long>(done_before) * s.episodes) / std::max(elapsed, 1e-9);
-    const long all = static_cast<long>(total) * s.episodes;
-    const double eta = rate > 0 ? (all - now_done) / rate : -1;
-    const Json st = {{"name", s.name},
-                     {"runs", total},
-                     {"runs_done", done},
-                     {"runs_running", running.size()},
-                     {"runs_failed", failures.size()},
-                     {"episodes_done", now_done},
-                     {"episodes", all},
-                     {"episodes_per_s", rate},
-                     {"eta_s", eta},
-                     {"finished", final}};
-    if (o.task < 0) writeFileAtomically(dir / "status.json", st.dump(2) + "\n");
-    if (o.progress)
-      out << "\r  runs " << done << "/" << total << "  running " << running.size() << "  "
-          << std::fixed << std::setprecision(1) << rate << std::defaultfloat << " episodes/s  ETA "
-          << hoursMinutesSeconds(eta) << "   " << (final ? "\n" : "") << std::flush;
+    status.report(done, running.size(), failures.size(), now_done, final, out);
   };
 
   while (next < pending.size() || !running.empty()) {
@@ -324,10 +212,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
     int wstatus = 0;
     const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
     if (pid <= 0) {
-      if (steady::now() - last_status > std::chrono::seconds(1)) {
-        last_status = steady::now();
-        status(false);
-      }
+      if (status.due()) report(false);
       // Short: a run of a few milliseconds must not wait long for the next to start.
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
@@ -344,7 +229,8 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
     if (code == 130 && forwarded) continue;  // stopped at a checkpoint; the next sweep resumes it
     const std::string why = WIFSIGNALED(wstatus)
                                 ? "killed by signal " + std::to_string(WTERMSIG(wstatus))
-                                : "exit " + std::to_string(code) + ": " + lastLine(r.dir.string() + ".log");
+                                : "exit " + std::to_string(code) + ": " +
+                                      lastErrorLine(readLog(r.dir.string() + ".log"));
     failures.push_back({{"condition", r.condition->id}, {"seed", r.seed}, {"error", why},
                         {"log", r.dir.string() + ".log"}});
     err << (o.progress ? "\n" : "") << "run " << r.condition->id << " seed " << r.seed
@@ -352,7 +238,7 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
-  status(true);
+  report(true);
   if (o.task < 0) writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
   if (g_stop.load() > 0) {
     err << "interrupted: " << done << " of " << total
