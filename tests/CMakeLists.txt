@@ -18,6 +18,15 @@ skygraph_test_suite(nodes_tests ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*.cpp)
 skygraph_test_suite(sims_tests ${CMAKE_CURRENT_SOURCE_DIR}/sims/*.cpp)
 skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
 
+# MPI sweeps under mpirun: only where the build has MPI and mpirun is found.
+if(SKYGRAPH_MPI AND MPIEXEC_EXECUTABLE)
+  skygraph_test_suite(cluster_tests ${CMAKE_CURRENT_SOURCE_DIR}/cluster/*.cpp)
+  target_compile_definitions(cluster_tests PRIVATE SKYGRAPH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+if(SKYGRAPH_MPI)
+  target_compile_definitions(engine_tests PRIVATE SKYGRAPH_BUILT_WITH_MPI)
+endif()
+
 add_subdirectory(bench)
 
 # The app's QtTest suites, one executable per file, on Qt's offscreen platform.

@@ -34,3 +34,6 @@ target_link_libraries(bench_sweep PRIVATE skygraph_nodes)
 target_compile_definitions(bench_sweep PRIVATE
   SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
 add_dependencies(bench_sweep skygraph-run)
+if(SKYGRAPH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(bench_sweep PRIVATE SKYGRAPH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -2,10 +2,14 @@
 //  - 1000 Maze2D runs of 10 episodes (short runs: process start and run-directory files weigh
 //    most) as a sweep with one job, against one process running them back to back;
 //  - a humanoid crawl sweep with 1 and 2 jobs (throughput ratio), and the scheduling overhead:
-//    the sweep's wall time against the time its runs took themselves.
+//    the sweep's wall time against the time its runs took themselves;
+//  - with MPI, the same sweep under `mpirun -n 3` (rank 0 schedules, 2 workers) against 1 job.
 //   build/bin/bench_sweep [--short-runs N] [--humanoid-runs N] [--humanoid-episodes E]
+#include <sys/wait.h>
+
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +59,24 @@ double sweep(const fs::path& file, const fs::path& out, int jobs, const NodeRegi
   }
   return now() - t0;
 }
+
+#ifdef SKYGRAPH_MPIRUN
+// `mpirun -n 3 skygraph-run sweep FILE --mpi`'s wall time, mpirun's start and end included, or -1.
+double mpiSweep(const fs::path& file, const fs::path& out) {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);  // mpirun refuses root without these
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string cmd = std::string(SKYGRAPH_MPIRUN) + " -n 3 --oversubscribe '" +
+                          SKYGRAPH_RUN_BINARY + "' sweep '" + file.string() + "' --mpi --out '" +
+                          out.string() + "' >/dev/null";
+  const double t0 = now();
+  const int status = std::system(cmd.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "mpirun failed: %s\n", cmd.c_str());
+    return -1;
+  }
+  return now() - t0;
+}
+#endif
 
 // The wall time the run itself took: the last row's wall_time.
 double runTime(const fs::path& run) {
@@ -112,6 +134,13 @@ int main(int argc, char** argv) {
   std::printf("humanoid: %ld runs of %ld episodes of 3-DoF-Grid DCOB in %.2f s with 1 job, %.2f s "
               "with 2 (%.2fx); with 1 job the runs took %.2f s themselves, the sweep %.1f%% more\n",
               humanoid_runs, humanoid_episodes, one, two, one / two, own, 100 * (one - own) / own);
+#ifdef SKYGRAPH_MPIRUN
+  const double mpi = mpiSweep(hfile, base / "humanoid" / "mpi");
+  if (mpi < 0) return 1;
+  std::printf("humanoid under MPI: mpirun -n 3 (rank 0 schedules, 2 workers) in %.2f s, %.2fx the "
+              "throughput of 1 job\n",
+              mpi, one / mpi);
+#endif
   fs::remove_all(base);
   return 0;
 }

@@ -313,6 +313,30 @@ TEST(Sweep, TheSlurmScriptsTasksGiveTheLocalSweepsRuns) {
   EXPECT_EQ(runCli({"summarize", out.string()}).code, 0);
 }
 
+TEST(Sweep, MpiOptionsAreCheckedAndABuildWithoutMpiSaysHowToGetIt) {
+  const fs::path dir = test::freshDir("sweep-mpi-options");
+  const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(5));
+  const std::string out = (dir / "out").string();
+  for (const auto& [args, expect] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--shared-fs"}, "--shared-fs goes with --mpi"},
+           {{"--mpi", "--jobs", "2"}, "--mpi runs one run per MPI rank"},
+           {{"--mpi", "--task", "0"}, "--mpi runs one run per MPI rank"},
+           {{"--mpi", "--slurm-script"}, "--mpi runs one run per MPI rank"}}) {
+    std::vector<std::string> all = {"sweep", file.string(), "--out", out};
+    all.insert(all.end(), args.begin(), args.end());
+    auto r = runCli(all);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+  }
+#ifndef SKYGRAPH_BUILT_WITH_MPI
+  auto r = runCli({"sweep", file.string(), "--mpi", "--out", out});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("built without MPI"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-DSKYGRAPH_MPI=ON"), std::string::npos) << r.err;
+#endif
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Sweep, LowPassAndTQuantiles) {
   EXPECT_EQ(lowPass({1, 2, 3}, 0), (std::vector<double>{1, 2, 3}));
   const double a = 1 - std::exp(-0.5);  // time constant 2
