@@ -24,7 +24,8 @@ if(SKYGRAPH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(cluster_tests PRIVATE SKYGRAPH_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 if(SKYGRAPH_MPI)
-  target_compile_definitions(engine_tests PRIVATE SKYGRAPH_BUILT_WITH_MPI)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_test.cpp
+                              PROPERTIES COMPILE_DEFINITIONS SKYGRAPH_BUILT_WITH_MPI)
 endif()
 
 add_subdirectory(bench)
