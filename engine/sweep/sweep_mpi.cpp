@@ -3,6 +3,7 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <climits>
@@ -67,7 +68,20 @@ bool poll(int from, Message& m, std::string& error) {
   return true;
 }
 
-void pause() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+// The sleep between polls: 1 ms after a message (a run of milliseconds must not wait long for the
+// next), growing to 10 ms once nothing has come for a second, so that a rank that waits takes
+// nothing from the runs beside it.
+class Backoff {
+ public:
+  void reset() { idle_ = 0; }
+  void pause() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(10, 1 + idle_ / 100)));
+    ++idle_;
+  }
+
+ private:
+  int idle_ = 0;
+};
 
 std::string processorName() {
   char name[MPI_MAX_PROCESSOR_NAME];
@@ -173,10 +187,12 @@ int work(const fs::path& file, const NodeRegistry& registry) {
   Worker w{s, registry,
            fs::temp_directory_path() / ("skygraph-sweep-" + processorName() + "-" +
                                         std::to_string(::getpid()))};
+  Backoff backoff;
   while (true) {
     Message m;
     std::string error;
-    while (!poll(0, m, error)) pause();
+    while (!poll(0, m, error)) backoff.pause();
+    backoff.reset();
     if (m.tag == kStop || !error.empty()) break;
     if (m.tag == kTask && problems.empty()) w.run(m);
   }
@@ -295,6 +311,7 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
   };
 
   bool announced = false;
+  Backoff backoff;
   while (true) {
     const bool stopping = g_stop.load() > 0;
     if (stopping && !announced) {
@@ -329,9 +346,10 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
     std::string bad;
     if (!poll(MPI_ANY_SOURCE, m, bad)) {
       if (status.due()) report(false);
-      pause();
+      backoff.pause();
       continue;
     }
+    backoff.reset();
     Rank& from = ranks[static_cast<size_t>(m.source)];
     if (!bad.empty()) {
       err << "error: rank " << m.source << " sent " << bad << "\n";
@@ -382,7 +400,7 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
       Message m;
       std::string bad;
       if (!poll(static_cast<int>(r), m, bad)) {
-        pause();
+        backoff.pause();
         continue;
       }
       if (m.tag == kReady) ranks[r].ready = true;

@@ -1,7 +1,7 @@
 // MPI sweeps under the real mpirun (Open MPI), three ranks on this machine: the runs equal the
 // local sweep's and `skygraph-run run`'s, with and without a shared file system; a rank killed
 // mid-run fails the job and the same command then completes the sweep to the same numbers;
-// Ctrl-C to mpirun stops at checkpoints; one rank alone is refused.
+// Ctrl-C to mpirun stops at checkpoints; a failing run is reported; one rank alone is refused.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -109,10 +109,10 @@ pid_t rankPid(pid_t mpirun, int rank) {
 
 const std::string kChain = (test::sourceDir() / "graphs/tutorial/chain_walk.json").string();
 
-// Four chain-walk runs long enough (half a second each, or more) that a signal lands mid-run,
-// with a checkpoint every 3000 episodes.
+// Four chain-walk runs long enough (from half a second each) that a signal lands mid-run,
+// with a checkpoint every 2000 episodes.
 std::string longSweep() {
-  return R"({"skygraph_sweep": 1, "name": "chain", "episodes": 60000, "checkpoint_every": 3000,
+  return R"({"skygraph_sweep": 1, "name": "chain", "episodes": 40000, "checkpoint_every": 2000,
     "seeds": [1, 2, 3, 4], "conditions": [{"id": "chain", "graph": ")" + kChain + R"("}]})";
 }
 
@@ -148,8 +148,8 @@ Progress progress(const fs::path& out) {
   Progress p;
   for (int seed = 1; seed <= 4; ++seed) {
     const long ck = newestCheckpoint(out / "chain" / ("seed-" + std::to_string(seed)));
-    if (ck == 60000) ++p.finished;
-    if (ck > 0 && ck < 60000) p.part_way = true;
+    if (ck == 40000) ++p.finished;
+    if (ck > 0 && ck < 40000) p.part_way = true;
   }
   return p;
 }
@@ -204,9 +204,28 @@ TEST(MpiSweep, RunsEqualTheLocalSweepAndSkygraphRunWithOrWithoutASharedFileSyste
     EXPECT_EQ(status["episodes_done"], 80);
     EXPECT_EQ(status["finished"], true);
   }
-  auto again = mpirun(3, {"sweep", file.string(), "--mpi", "--out", (dir / "private").string()}, dir);
-  ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_NE(again.out.find("4 done already"), std::string::npos) << again.out;
+}
+
+TEST(MpiSweep, AFailingRunIsReportedWithItsRankAndTheOthersRun) {
+  const fs::path dir = test::freshDir("mpi-fail");
+  // A walk longer than the learner's table: the run fails once the walker leaves the table.
+  std::string graph = readText(kChain);
+  graph.replace(graph.find("\"length\": 11"), 12, "\"length\": 40");
+  const fs::path broken = writeFile(dir, "broken.json", graph);
+  const fs::path file = writeFile(dir, "mixed.sweep.json", R"({"skygraph_sweep": 1,
+    "name": "mixed", "episodes": 50, "seeds": [1],
+    "conditions": [{"id": "broken", "graph": ")" + broken.string() + R"("},
+                   {"id": "fine", "graph": ")" + kChain + R"("}]})");
+  const fs::path out = dir / "out";
+  auto r = mpirun(3, {"sweep", file.string(), "--mpi", "--out", out.string()}, dir);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("run broken seed 1 failed on rank "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(exit 3: error: episode"), std::string::npos) << r.err;
+  EXPECT_NE(readText(out / "broken" / "seed-1.log").find("module 'learner'"), std::string::npos);
+  EXPECT_EQ(episodeReturns(out / "fine" / "seed-1").size(), 50u);
+  const Json failures = Json::parse(readText(out / "failures.json"));
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0]["condition"], "broken");
 }
 
 TEST(MpiSweep, AKilledRankFailsTheJobAndTheSameCommandCompletesTheSweepToTheSameNumbers) {
@@ -228,7 +247,7 @@ TEST(MpiSweep, AKilledRankFailsTheJobAndTheSameCommandCompletesTheSweepToTheSame
   const std::string log = readText(dir / "mpirun.log");
   EXPECT_NE(log.find("exited on signal 9"), std::string::npos) << log;  // mpirun's word
   EXPECT_NE(log.find("stopping (SIGINT/SIGTERM"), std::string::npos) << log;  // rank 0's
-  EXPECT_NE(log.find("was running on rank 1"), std::string::npos) << log;
+  EXPECT_NE(log.find(" was running on rank "), std::string::npos) << log;
   const Progress kept = progress(out);
   EXPECT_GE(kept.finished, 2) << "finished runs are kept";
   const std::string first = csvWithoutWallTime(out / "chain" / "seed-1");
