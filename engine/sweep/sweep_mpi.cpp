@@ -8,6 +8,7 @@
 #include <chrono>
 #include <climits>
 #include <csignal>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -32,7 +33,29 @@ namespace {
 enum Tag : int { kReady = 1, kTask = 2, kStop = 3, kSync = 4, kDone = 5 };
 
 std::atomic<int> g_stop{0};
-void onStop(int) { g_stop.fetch_add(1); }
+
+// What rank 0 says on the first SIGINT/SIGTERM, kept ready and written by the handler itself:
+// a rank killed in the middle of a message can leave rank 0 in a receive that never returns
+// (mpirun then kills it a second later), and the user still learns which runs were where.
+// Two fixed buffers, the one not shown rewritten, then shown.
+constexpr size_t kStopTextBytes = 4096;
+char g_stop_text[2][kStopTextBytes];
+std::atomic<size_t> g_stop_length[2];
+std::atomic<int> g_stop_shown{-1};
+
+void setStopText(const std::string& text) {
+  const int next = g_stop_shown.load() == 0 ? 1 : 0;
+  const size_t n = std::min(text.size(), kStopTextBytes);
+  std::memcpy(g_stop_text[next], text.data(), n);
+  g_stop_length[next].store(n);
+  g_stop_shown.store(next);
+}
+
+void onStop(int) {
+  if (g_stop.fetch_add(1) != 0) return;
+  const int shown = g_stop_shown.load();
+  if (shown >= 0) (void)!::write(2, g_stop_text[shown], g_stop_length[shown].load());
+}
 
 struct Message {
   int source = -1;
@@ -292,31 +315,32 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
         << " failed on " << where << " (" << escapeControl(why) << "); the other runs go on\n";
   };
   // Rank 0 may be killed before the runs report (mpirun kills every rank a second after its
-  // SIGTERM): what it knows is said and written at once.
-  auto announceStop = [&] {
-    err << (o.progress ? "\n" : "")
-        << "stopping (SIGINT/SIGTERM: Ctrl-C to mpirun, or mpirun ending the job because a "
-           "rank ended): no run starts";
+  // SIGTERM): what it would say is kept ready for the signal handler.
+  auto updateStopText = [&] {
+    std::string text = "stopping (SIGINT/SIGTERM: Ctrl-C to mpirun, or mpirun ending the job "
+                       "because a rank ended): no run starts";
     for (size_t r = 1; r < ranks.size(); ++r)
       if (ranks[r].run >= 0) {
         const Run& run = runs[static_cast<size_t>(ranks[r].run)];
-        err << "; " << run.condition->id << " seed " << run.seed << " was running on "
-            << ranks[r].name(static_cast<int>(r)) << ", kept up to its checkpoint of episode "
-            << std::max(0L, newestCheckpoint(run.dir));
+        text += "; " + run.condition->id + " seed " + std::to_string(run.seed) +
+                " was running on " + ranks[r].name(static_cast<int>(r)) +
+                ", kept up to its checkpoint of episode " +
+                std::to_string(std::max(0L, newestCheckpoint(run.dir)));
       }
-    err << ". Finished runs and every run's newest checkpoint stay in " << dir.string()
-        << "; the same command continues the sweep.\n";
-    report(false);
-    writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
+    text += ". Finished runs and every run's newest checkpoint stay in " + dir.string() +
+            "; the same command continues the sweep.\n";
+    setStopText(escapeControl(text.substr(0, text.size() - 1)) + "\n");
   };
+  updateStopText();
 
   bool announced = false;
   Backoff backoff;
   while (true) {
     const bool stopping = g_stop.load() > 0;
-    if (stopping && !announced) {
+    if (stopping && !announced) {  // the handler has said so
       announced = true;
-      announceStop();
+      report(false);
+      writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
     }
     for (size_t r = 1; !stopping && r < ranks.size() && !pending.empty(); ++r) {
       if (!ranks[r].ready || ranks[r].run >= 0) continue;
@@ -339,13 +363,17 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
       run.write_error.clear();
       ranks[r].run = index;
       ++busy;
+      updateStopText();
     }
     if (busy == 0 && (pending.empty() || stopping)) break;
 
     Message m;
     std::string bad;
     if (!poll(MPI_ANY_SOURCE, m, bad)) {
-      if (status.due()) report(false);
+      if (status.due()) {
+        report(false);
+        updateStopText();  // with --shared-fs no message tells of new checkpoints
+      }
       backoff.pause();
       continue;
     }
@@ -374,9 +402,13 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
       continue;
     Run& run = runs[static_cast<size_t>(from.run)];
     if (!shared_fs && run.write_error.empty()) run.write_error = applyRunFiles(run.dir, m.files);
-    if (m.tag == kSync) continue;
+    if (m.tag == kSync) {
+      updateStopText();
+      continue;
+    }
     from.run = -1;
     --busy;
+    updateStopText();
     const std::string log = m.head.value("log", std::string());
     appendLog(run.dir.string() + ".log", log);
     const int code = m.head.value("code", kExitRunFailed);
