@@ -115,8 +115,6 @@ std::string processorName() {
 
 std::string planDigest(const Sweep& s) { return std::to_string(fnv1a64(sweepPlan(s).dump())); }
 
-// ---- worker ----
-
 struct Worker {
   const Sweep& sweep;
   const NodeRegistry& registry;
@@ -223,8 +221,6 @@ int work(const fs::path& file, const NodeRegistry& registry) {
   fs::remove_all(w.scratch, ec);
   return problems.empty() ? 0 : kExitBadInput;
 }
-
-// ---- rank 0 ----
 
 struct Run {
   const SweepCondition* condition = nullptr;
