@@ -137,9 +137,14 @@ int main(int argc, char** argv) {
 #ifdef SKYGRAPH_MPIRUN
   const double mpi = mpiSweep(hfile, base / "humanoid" / "mpi");
   if (mpi < 0) return 1;
+  // How much of the time the two workers were running runs: what the scheduling (and mpirun's
+  // start and end) leave of the ideal 2x, whatever else the machine runs.
+  double busy = 0;
+  for (long seed = 1; seed <= humanoid_runs; ++seed)
+    busy += runTime(base / "humanoid" / "mpi" / "c" / ("seed-" + std::to_string(seed)));
   std::printf("humanoid under MPI: mpirun -n 3 (rank 0 schedules, 2 workers) in %.2f s, %.2fx the "
-              "throughput of 1 job\n",
-              mpi, one / mpi);
+              "throughput of 1 job; the workers ran runs %.0f%% of that time\n",
+              mpi, one / mpi, 100 * busy / (2 * mpi));
 #endif
   fs::remove_all(base);
   return 0;
