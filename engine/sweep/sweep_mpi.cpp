@@ -64,14 +64,42 @@ struct Message {
   RunFiles files;
 };
 
+std::string tooLarge(size_t bytes) {
+  return bytes > static_cast<size_t>(INT_MAX)
+             ? "the run's files take " + std::to_string(bytes >> 20) +
+                   " MB, more than one MPI message holds (2 GB); run with --shared-fs"
+             : std::string();
+}
+
 std::string send(int to, Tag tag, const Json& head, const RunFiles& files = {}) {
   const std::string bytes = packMessage(head, files);
-  if (bytes.size() > static_cast<size_t>(INT_MAX))
-    return "the run's files take " + std::to_string(bytes.size() >> 20) +
-           " MB, more than one MPI message holds (2 GB); run with --shared-fs";
+  if (std::string e = tooLarge(bytes.size()); !e.empty()) return e;
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
   return {};
 }
+
+// A worker's checkpoint message on its way while the run goes on: rank 0 writes each message's
+// files with fsyncs (milliseconds each), and a blocking send would hold the run until rank 0
+// has received it. One at a time: the next checkpoint waits for the one before.
+class InFlight {
+ public:
+  ~InFlight() { wait(); }
+  void wait() {
+    if (request_ != MPI_REQUEST_NULL) MPI_Wait(&request_, MPI_STATUS_IGNORE);
+  }
+  std::string send(int to, Tag tag, const Json& head, const RunFiles& files) {
+    wait();
+    bytes_ = packMessage(head, files);
+    if (std::string e = tooLarge(bytes_.size()); !e.empty()) return e;
+    MPI_Isend(bytes_.data(), static_cast<int>(bytes_.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
+              &request_);
+    return {};
+  }
+
+ private:
+  std::string bytes_;  // MPI reads it until the request completes
+  MPI_Request request_ = MPI_REQUEST_NULL;
+};
 
 // A message from `from` if one is there. Polled, with a pause between polls: a blocking
 // receive spins on a core the runs need (Open MPI busy-waits).
@@ -142,11 +170,12 @@ struct Worker {
     }
     const Json head = {{"run", index}};
     // At each checkpoint: rank 0 then holds the run as far as the checkpoint goes.
+    InFlight in_flight;
     auto sync = [&](long) {
       if (shared || !error.empty()) return;
       RunFiles changed;
       error = tracker.changes(changed);
-      if (error.empty()) error = send(0, kSync, head, changed);
+      if (error.empty()) error = in_flight.send(0, kSync, head, changed);
     };
     std::ostringstream out, log;
     int code = kExitRunFailed;
@@ -166,6 +195,7 @@ struct Worker {
       o.on_checkpoint = sync;
       code = startRun(o, registry, out, log);
     }
+    in_flight.wait();
     RunFiles files;
     if (!shared && error.empty()) error = tracker.changes(files);
     if (!error.empty()) {
