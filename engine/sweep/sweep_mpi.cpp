@@ -38,7 +38,7 @@ std::atomic<int> g_stop{0};
 // a rank killed in the middle of a message can leave rank 0 in a receive that never returns
 // (mpirun then kills it a second later), and the user still learns which runs were where.
 // Two fixed buffers, the one not shown rewritten, then shown.
-constexpr size_t kStopTextBytes = 4096;
+constexpr size_t kStopTextBytes = 1 << 16;
 char g_stop_text[2][kStopTextBytes];
 std::atomic<size_t> g_stop_length[2];
 std::atomic<int> g_stop_shown{-1};
@@ -47,6 +47,7 @@ void setStopText(const std::string& text) {
   const int next = g_stop_shown.load() == 0 ? 1 : 0;
   const size_t n = std::min(text.size(), kStopTextBytes);
   std::memcpy(g_stop_text[next], text.data(), n);
+  g_stop_text[next][n - 1] = '\n';  // cut or not, a whole line
   g_stop_length[next].store(n);
   g_stop_shown.store(next);
 }
