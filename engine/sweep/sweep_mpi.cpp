@@ -1,10 +1,12 @@
 #include "engine/sweep/sweep_mpi.h"
 
 #include <mpi.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <csignal>
@@ -224,6 +226,20 @@ struct Worker {
   }
 };
 
+// Scratch folders of this host's workers that were killed (SIGKILL leaves them behind): their
+// process is gone. A folder whose pid is taken again stays; it is only disk space.
+void removeDeadScratch(const fs::path& tmp, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(tmp, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH)
+      fs::remove_all(e.path(), ec);
+  }
+}
+
 int work(const fs::path& file, const NodeRegistry& registry) {
   Sweep s;
   Json ready = {{"host", processorName()}};
@@ -236,9 +252,10 @@ int work(const fs::path& file, const NodeRegistry& registry) {
   // mpirun's SIGTERM (Ctrl-C, or a rank that ended) stops the run after its episode, with a
   // checkpoint that goes to rank 0.
   installInterruptHandlers();
-  Worker w{s, registry,
-           fs::temp_directory_path() / ("skygraph-sweep-" + processorName() + "-" +
-                                        std::to_string(::getpid()))};
+  const std::string prefix = "skygraph-sweep-" + processorName() + "-";
+  std::error_code ec;
+  removeDeadScratch(fs::temp_directory_path(ec), prefix);
+  Worker w{s, registry, fs::temp_directory_path(ec) / (prefix + std::to_string(::getpid()))};
   Backoff backoff;
   while (true) {
     Message m;
@@ -248,7 +265,6 @@ int work(const fs::path& file, const NodeRegistry& registry) {
     if (m.tag == kStop || !error.empty()) break;
     if (m.tag == kTask && problems.empty()) w.run(m);
   }
-  std::error_code ec;
   fs::remove_all(w.scratch, ec);
   return problems.empty() ? 0 : kExitBadInput;
 }

@@ -257,6 +257,11 @@ TEST(MpiSweep, AKilledRankFailsTheJobAndTheSameCommandCompletesTheSweepToTheSame
   EXPECT_NE(rerun.out.find(std::to_string(kept.finished) + " done already"), std::string::npos)
       << rerun.out;
   EXPECT_EQ(csvWithoutWallTime(out / "chain" / "seed-1"), first) << "a finished run is not run again";
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / ("skygraph-sweep-" + std::string(host) + "-" +
+                                                       std::to_string(rank1))))
+      << "the killed worker's scratch folder is removed by the next worker on its host";
   for (int seed = 1; seed <= 4; ++seed) {
     const std::string s = "seed-" + std::to_string(seed);
     EXPECT_EQ(csvWithoutWallTime(out / "chain" / s), csvWithoutWallTime(local / "chain" / s)) << s;
