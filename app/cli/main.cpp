@@ -18,6 +18,9 @@
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
 #include "engine/sweep/sweep_worker.h"
+#ifdef SKYGRAPH_HAVE_MPI
+#include "engine/sweep/sweep_mpi.h"
+#endif
 #include "engine/sweep/sweep_summary.h"
 #include "nodes/register_all.h"
 #include "sims/render/render_run.h"
@@ -44,13 +47,18 @@ const char* kUsage =
     "      T seconds on instead of frames spread over the episode.\n"
     "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
     "                          [--runs-per-task G]\n"
+    "  mpirun -n K skygraph-run sweep FILE --mpi [--shared-fs] [--out DIR]\n"
     "      Runs every condition x seed of the sweep FILE (*.sweep.json) as its own run\n"
     "      directory, DIR/<condition>/seed-<s>/ (default DIR: sweeps/<file>), in N worker\n"
-    "      processes (default: one per core), each handed one run at a time. The same command again skips finished runs and\n"
-    "      resumes the others; DIR/status.json tells how far it is. --slurm-script writes\n"
+    "      processes (default: one per core), each handed one run at a time. The same\n"
+    "      command again skips finished runs and resumes the others; DIR/status.json tells\n"
+    "      how far it is. --slurm-script writes\n"
     "      DIR/sweep.sbatch, a Slurm array job of one task per G runs (default: the sweep\n"
     "      file's slurm.runs_per_task, else 1); --task K runs array task K's runs only,\n"
     "      K*G to K*G+G-1, one after another.\n"
+    "      --mpi: rank 0 keeps DIR and hands the runs to ranks 1..K-1, which send each run's\n"
+    "      files back at its checkpoints (no shared file system needed); --shared-fs: the\n"
+    "      ranks write DIR in place.\n"
     "  skygraph-run summarize DIR\n"
     "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
@@ -126,6 +134,8 @@ struct Args {
   long task = -1;
   long runs_per_task = 0;
   bool slurm_script = false;
+  bool mpi = false;
+  bool shared_fs = false;
 };
 
 // Returns an error text, or empty on success; `allowed` lists the options of the command.
@@ -152,6 +162,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
     }
     if (name == "--slurm-script") {
       r.slurm_script = true;
+      continue;
+    }
+    if (name == "--mpi" || name == "--shared-fs") {
+      (name == "--mpi" ? r.mpi : r.shared_fs) = true;
       continue;
     }
     if (!has_value) {
@@ -357,7 +371,8 @@ int main(int argc, char** argv) {
     return render::renderRun(o, registry, std::cout, std::cerr);
   }
   if (cmd == "sweep") {
-    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script", "--runs-per-task"},
+    if (auto e = parseArgs(rest, {"--jobs", "--out", "--task", "--slurm-script", "--runs-per-task",
+                                  "--mpi", "--shared-fs"},
                            args);
         !e.empty())
       return usage(e);
@@ -367,6 +382,24 @@ int main(int argc, char** argv) {
     if (args.runs_per_task > 0 && !args.slurm_script && args.task < 0)
       return usage("--runs-per-task groups runs into Slurm array tasks: give it with "
                    "--slurm-script or --task");
+    if (args.shared_fs && !args.mpi) return usage("--shared-fs goes with --mpi");
+    if (args.mpi && (args.jobs > 0 || args.task >= 0 || args.slurm_script ||
+                     args.runs_per_task > 0))
+      return usage("--mpi runs one run per MPI rank: it takes no --jobs, --task, --slurm-script "
+                   "or --runs-per-task");
+    if (args.mpi) {
+#ifdef SKYGRAPH_HAVE_MPI
+      SweepOptions o;
+      o.out_dir = args.out;
+      // No progress line: mpirun gives every rank a terminal, also in a batch job's log.
+      return runMpiSweep(args.positional[0], registry, o, args.shared_fs, std::cout, std::cerr);
+#else
+      std::cerr << "error: --mpi: this skygraph-run was built without MPI; install Open MPI "
+                   "(Debian: openmpi-bin libopenmpi-dev) and rebuild with cmake "
+                   "-DSKYGRAPH_MPI=ON\n";
+      return kExitBadInput;
+#endif
+    }
     Sweep sweep;
     if (Problems p = readSweepFile(args.positional[0], registry, sweep); !p.empty()) {
       std::cerr << formatProblems(p);

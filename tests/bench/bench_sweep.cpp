@@ -2,16 +2,21 @@
 //  - 1000 Maze2D runs of 10 episodes (short runs: what the sweep adds to each run weighs most)
 //    as a sweep with one job, against one process running them back to back;
 //  - a humanoid crawl sweep with 1 and 2 jobs (throughput ratio), and the scheduling overhead:
-//    the sweep with one job against the same runs back to back in one process.
+//    the sweep with one job against the same runs back to back in one process;
+//  - with MPI, the same sweep under `mpirun -n 3` (rank 0 schedules, 2 workers) against 1 job.
 //   build/bin/bench_sweep [--short-runs N] [--humanoid-runs N] [--humanoid-episodes E]
+#include <sys/wait.h>
+
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "engine/run/episodes_csv.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_runner.h"
 #include "nodes/register_all.h"
@@ -75,6 +80,31 @@ double backToBack(const std::string& graph, long runs, long episodes, const fs::
   return now() - t0;
 }
 
+#ifdef SKYGRAPH_MPIRUN
+// The wall time the run itself took: the last row's wall_time.
+double runTime(const fs::path& run) {
+  std::vector<EpisodeRow> rows;
+  readEpisodesCsv(run, rows);
+  return rows.empty() ? 0 : rows.back().wall_time;
+}
+
+// `mpirun -n 3 skygraph-run sweep FILE --mpi`'s wall time, mpirun's start and end included, or -1.
+double mpiSweep(const fs::path& file, const fs::path& out) {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);  // mpirun refuses root without these
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string cmd = std::string(SKYGRAPH_MPIRUN) + " -n 3 --oversubscribe '" +
+                          SKYGRAPH_RUN_BINARY + "' sweep '" + file.string() + "' --mpi --out '" +
+                          out.string() + "' >/dev/null";
+  const double t0 = now();
+  const int status = std::system(cmd.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "mpirun failed: %s\n", cmd.c_str());
+    return -1;
+  }
+  return now() - t0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,6 +141,18 @@ int main(int argc, char** argv) {
   std::printf("humanoid: %ld runs of %ld episodes of 3-DoF-Grid DCOB in %.2f s with 1 job, %.2f s "
               "with 2 (%.2fx); back to back in one process %.2f s, so the sweep adds %.1f%%\n",
               humanoid_runs, humanoid_episodes, one, two, one / two, own, 100 * (one - own) / own);
+#ifdef SKYGRAPH_MPIRUN
+  const double mpi = mpiSweep(hfile, base / "humanoid" / "mpi");
+  if (mpi < 0) return 1;
+  // How much of the time the two workers were running runs: what the scheduling (and mpirun's
+  // start and end) leave of the ideal 2x, whatever else the machine runs.
+  double busy = 0;
+  for (long seed = 1; seed <= humanoid_runs; ++seed)
+    busy += runTime(base / "humanoid" / "mpi" / "c" / ("seed-" + std::to_string(seed)));
+  std::printf("humanoid under MPI: mpirun -n 3 (rank 0 schedules, 2 workers) in %.2f s, %.2fx the "
+              "throughput of 1 job; the workers ran runs %.0f%% of that time\n",
+              mpi, one / mpi, 100 * busy / (2 * mpi));
+#endif
   fs::remove_all(base);
   return 0;
 }
