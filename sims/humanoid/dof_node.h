@@ -25,7 +25,7 @@ class HumanoidDoFNode final : public Module {
   Param<Eigen::MatrixXd> coupling{this, "coupling", Eigen::MatrixXd(0, 0),
                                   "Own C_U (17 x N_D); empty: the one of `dof`."};
   Param<std::string> state_convention{
-      this, "state_convention", "mean",
+      this, "state_convention", "representative",
       "How a coupled group's angle is read: \"representative\", its first joint (SkyAI: q1 for "
       "the arms, q8 the hips, q9 the knees in 3-DoF), or \"mean\", the mean over its joints "
       "(C_U's pseudo-inverse), which stops following the others once one joint is at its stop.",

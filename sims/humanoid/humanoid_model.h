@@ -45,7 +45,7 @@ struct JointRange {
 
 struct HumanoidOptions {
   // The exact (Dantzig LCP) stepper is what SkyAI used; quickstep trades accuracy for speed.
-  bool quick_step = true;
+  bool quick_step = false;
   int quick_step_iterations = 20;
   double time_step = 0.0002;
   double kp = 2.5;

@@ -41,7 +41,7 @@ class HumanoidNode final : public Module, public render::SceneSource {
                              "Torque limit of every joint in Nm (thesis: 1.03), for the PD loop "
                              "and for direct torques alike.",
                              {.min = 0}};
-  Param<std::string> stepper{this, "stepper", "quick",
+  Param<std::string> stepper{this, "stepper", "exact",
                              "ODE's solver: \"exact\" (dWorldStep, the LCP solved exactly, as SkyAI "
                              "stepped) or \"quick\" (dWorldQuickStep, solver_iterations "
                              "iterations per step: faster, less exact).",

@@ -2,11 +2,12 @@
 // learns to crawl. 3-DoF-Grid DCOB runs with the schedule of chapter 6's behavior modules
 // (section 6.6.2: tau = 2 exp(-0.02 N_eps), alpha = max(0.05, 0.3 exp(-0.002 N_eps))), under
 // which the crawl is acquired in about 120 episodes; with section 4.5.2's (tau0 = 5) it takes
-// about 550, too long for CI. Measured with
-//   skygraph-run run graphs/humanoid/crawl/3dof_grid_dcob_ch6.json --episodes 150 --seed S
-// mean return per 10 episodes, seed 1: -41.5 -33.3 -41.9 -42.2 -31.3 -38.4 -41.6 -32.4 -17.6
-// -41.9 -42.5 354.3 363.4 363.4 363.4 (episodes 0-49: -38.0; from episode 110 on every episode
-// returns 273-363); seed 2 crawls from about episode 80 (79.4 169.8 152.3 201.3 ... 226.8).
+// about 550, too long for CI. Measured on the model as SkyAI simulated it (capsules tip to tip,
+// ODE's exact stepper, the representative joint of each coupled group) with
+//   skygraph-run run graphs/humanoid/crawl/3dof_grid_dcob_ch6.json --episodes 118 --seed 1
+// seed 1: mean return -38.99 over episodes 0-49 and 415.5 over 110-117 (with quickstep: -38.15
+// and 281.0; with quickstep and the groups' mean as the state: -40.13 and 223.2). Before the
+// capsules were shortened, quickstep and the mean gave -38.0 and 352.
 // A learner that does not learn stays near the -40 cut-off, so the bound on the late episodes
 // cannot be met by chance.
 #include <gtest/gtest.h>
