@@ -39,7 +39,7 @@ TEST(HumanoidLearning, ThreeDofGridDcobLearnsToCrawlWithTheChapter6Schedule) {
   std::printf("seed 1: mean return %.3f over episodes 0-49, %.3f over 110-117\n", early, late);
   // At first nearly every episode ends at the -40 cut-off after the robot falls.
   EXPECT_LT(early, -35.0);
-  // Then it crawls for the whole 20 s (measured: 354 at episodes 110-119).
+  // Then it crawls for the whole 20 s (measured: 415.5 at episodes 110-117).
   EXPECT_GT(late, 250.0);
 }
 
