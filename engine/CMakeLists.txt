@@ -23,5 +23,7 @@ add_library(skygraph_engine
   sweep/sweep_file.cpp
   sweep/sweep_runner.cpp
   sweep/sweep_summary.cpp
+  sweep/sweep_directory.cpp
+  sweep/sweep_report.cpp
 )
 target_link_libraries(skygraph_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

@@ -16,6 +16,7 @@
 
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
+#include "engine/sweep/sweep_report.h"
 #include "engine/sweep/sweep_runner.h"
 #include "engine/sweep/sweep_summary.h"
 #include "nodes/register_all.h"
@@ -51,6 +52,11 @@ const char* kUsage =
     "      Per condition of the sweep in DIR: mean return per episode over seeds with its\n"
     "      95% interval, filtered as the thesis's figures are, window means and the verdict\n"
     "      of each claim; written to DIR/summary/ (CSV, JSON, Markdown).\n"
+    "  skygraph-run report DIR... --out REPORT_DIR\n"
+    "      The reproduction report of the sweeps in DIR...: a Markdown page per thesis figure\n"
+    "      (claims in the thesis's words, our numbers and verdicts, window means, the\n"
+    "      learning curves drawn by skygraph-plot from beside this program) and index.md.\n"
+    "      Exit 1: a claim does not hold or a sweep is incomplete; 3: a figure is missing.\n"
     "  skygraph-run validate GRAPH [--set NAME=VALUE ...] [--max-modules N]\n"
     "      Checks GRAPH and lists every problem as file:line:column: message.\n"
     "  skygraph-run nodes [--json]\n"
@@ -328,6 +334,17 @@ int main(int argc, char** argv) {
     if (auto e = parseArgs(rest, {}, args); !e.empty()) return usage(e);
     if (args.positional.size() != 1) return usage("summarize needs exactly one sweep DIR");
     return summarizeSweep(args.positional[0], std::cout, std::cerr);
+  }
+  if (cmd == "report") {
+    if (auto e = parseArgs(rest, {"--out"}, args); !e.empty()) return usage(e);
+    if (args.positional.empty()) return usage("report needs at least one sweep DIR");
+    if (args.out.empty()) return usage("report needs --out REPORT_DIR");
+    ReportOptions o;
+    o.sweep_dirs.assign(args.positional.begin(), args.positional.end());
+    o.out_dir = args.out;
+    // skygraph-plot is built with the app into the same folder; skygraph-run has no Qt.
+    o.plot_binary = std::filesystem::path(selfPath(argv[0])).parent_path() / "skygraph-plot";
+    return writeSweepReport(o, std::cout, std::cerr);
   }
   if (cmd == "resume") {
     if (auto e = parseArgs(rest, {"--episodes"}, args); !e.empty()) return usage(e);

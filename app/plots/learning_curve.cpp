@@ -9,7 +9,6 @@
 #include <QLabel>
 #include <QMenu>
 #include <QSlider>
-#include <QSvgGenerator>
 #include <QTextStream>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -17,6 +16,7 @@
 #include <cmath>
 #include <limits>
 
+#include "app/plots/plot_export.h"
 #include "app/plots/plot_theme.h"
 #include "app/plots/run_stats.h"
 
@@ -600,16 +600,10 @@ bool LearningCurvePlot::exportSvg(const QString& path, int width, int height) {
     width = laidOut ? plot_->width() : 800;
     height = laidOut ? plot_->height() : 500;
   }
-  QSvgGenerator generator;
-  generator.setFileName(path);
-  generator.setSize(QSize(width, height));
-  generator.setViewBox(QRect(0, 0, width, height));
-  generator.setTitle(title_ ? title_->text() : tr("Learning curve"));
-  QCPPainter painter;
-  if (!painter.begin(&generator)) return false;
-  painter.setMode(QCPPainter::pmVectorized);
-  plot_->toPainter(&painter, width, height);
-  return painter.end() && QFile::exists(path);
+  const QByteArray svg = plotSvg(plot_, width, height, title_ ? title_->text() : tr("Learning curve"));
+  QFile file(path);
+  return !svg.isEmpty() && file.open(QIODevice::WriteOnly | QIODevice::Truncate) &&
+         file.write(svg) == svg.size() && file.flush();
 }
 
 bool LearningCurvePlot::exportCsv(const QString& path) const {

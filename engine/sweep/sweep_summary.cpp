@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -12,7 +11,7 @@
 #include "engine/run/atomic_file.h"
 #include "engine/run/episodes_csv.h"
 #include "engine/run/run_recorder.h"
-#include "engine/sweep/sweep_file.h"
+#include "engine/sweep/sweep_directory.h"
 
 namespace skygraph {
 
@@ -38,15 +37,8 @@ std::vector<double> lowPass(const std::vector<double>& x, double time_constant) 
   return y;
 }
 
-namespace {
-
-struct Stat {
-  double mean = 0, sd = 0, se = 0, half = 0;  // half: of the 95% interval
-  size_t n = 0;
-};
-
-Stat stat(const std::vector<double>& v) {
-  Stat s;
+SeedStat seedStat(const std::vector<double>& v) {
+  SeedStat s;
   s.n = v.size();
   if (v.empty()) return s;
   for (double x : v) s.mean += x / static_cast<double>(v.size());
@@ -60,8 +52,27 @@ Stat stat(const std::vector<double>& v) {
   return s;
 }
 
+std::string summaryNumber(double v) {
+  std::ostringstream os;
+  os << std::setprecision(4) << v;
+  return os.str();
+}
+
+bool SweepSummary::complete() const {
+  return std::all_of(conditions.begin(), conditions.end(),
+                     [](const ConditionSummary& c) { return c.seeds_incomplete.empty(); });
+}
+
+std::size_t SweepSummary::runsBegun() const {
+  std::size_t n = 0;
+  for (const ConditionSummary& c : conditions) n += c.runs_begun;
+  return n;
+}
+
+namespace {
+
 // Each seed's mean over episodes first..last, for seeds that ran that far.
-Stat windowStat(const std::vector<std::vector<double>>& seeds, long first, long last) {
+SeedStat windowStat(const std::vector<std::vector<double>>& seeds, long first, long last) {
   std::vector<double> means;
   for (const auto& r : seeds) {
     if (static_cast<long>(r.size()) <= last) continue;
@@ -69,40 +80,84 @@ Stat windowStat(const std::vector<std::vector<double>>& seeds, long first, long 
     for (long e = first; e <= last; ++e) m += r[static_cast<size_t>(e)];
     means.push_back(m / static_cast<double>(last - first + 1));
   }
-  return stat(means);
+  return seedStat(means);
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(4) << v;
-  return os.str();
+std::string described(const std::string& condition, const SeedStat& s) {
+  return condition + " " + summaryNumber(s.mean) + " ± " + summaryNumber(s.half) + " (" +
+         std::to_string(s.n) + " seeds)";
 }
 
 }  // namespace
 
+SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
+  SweepSummary summary;
+  std::map<std::string, std::vector<std::vector<double>>> by_condition;
+  for (const SweepCondition& c : s.conditions) {
+    ConditionSummary cs;
+    cs.id = c.id;
+    auto& seeds = by_condition[c.id];
+    for (std::uint64_t seed : s.seeds) {
+      std::vector<double> r = episodeReturns(runPath(dir, c, seed));
+      if (static_cast<long>(r.size()) < s.episodes) cs.seeds_incomplete.push_back(seed);
+      if (static_cast<long>(r.size()) > s.episodes) r.resize(static_cast<size_t>(s.episodes));
+      if (!r.empty()) seeds.push_back(std::move(r));
+    }
+    cs.runs_begun = seeds.size();
+    // Per episode, over the seeds that reached it.
+    for (long e = 0; e < s.episodes; ++e) {
+      std::vector<double> v;
+      for (const auto& r : seeds)
+        if (static_cast<long>(r.size()) > e) v.push_back(r[static_cast<size_t>(e)]);
+      if (v.empty()) break;
+      cs.episodes.push_back(seedStat(v));
+    }
+    std::vector<double> means;
+    for (const SeedStat& st : cs.episodes) means.push_back(st.mean);
+    cs.filtered = lowPass(means, s.filter_episodes);
+    for (const auto& [a, b] : s.windows) cs.windows.push_back({a, b, windowStat(seeds, a, b)});
+    summary.conditions.push_back(std::move(cs));
+  }
+  for (const SweepClaim& c : s.claims) {
+    const SeedStat a = windowStat(by_condition[c.condition], c.first, c.last);
+    ClaimVerdict v{c, false, described(c.condition, a)};
+    switch (c.kind) {
+      case SweepClaim::Kind::Above:
+      case SweepClaim::Kind::Below: {
+        const SeedStat b = windowStat(by_condition[c.other], c.first, c.last);
+        v.holds = a.n && b.n && (c.kind == SweepClaim::Kind::Above ? a.mean > b.mean : a.mean < b.mean);
+        v.numbers += " vs " + described(c.other, b);
+        break;
+      }
+      case SweepClaim::Kind::AtLeast:
+        v.holds = a.n && a.mean >= c.value;
+        v.numbers += " vs bound " + summaryNumber(c.value);
+        break;
+      case SweepClaim::Kind::AtMost:
+        v.holds = a.n && a.mean <= c.value;
+        v.numbers += " vs bound " + summaryNumber(c.value);
+        break;
+    }
+    v.numbers += ", episodes " + std::to_string(c.first) + "-" + std::to_string(c.last);
+    summary.claims.push_back(std::move(v));
+  }
+  if (std::string t; readInputFile(dir / "failures.json", kMaxInputFileBytes, t).empty()) {
+    const Json f = Json::parse(t, nullptr, false);
+    if (f.is_array()) summary.failures = f;
+  }
+  return summary;
+}
+
 int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
-  std::string text;
-  if (const std::string e = readInputFile(dir / "sweep.json", kMaxInputFileBytes, text); !e.empty()) {
-    err << "error: " << (dir / "sweep.json").string() << ": " << e
-        << " (is this a sweep directory? skygraph-run sweep writes one)\n";
-    return 2;
-  }
-  const Json held = Json::parse(text, nullptr, false);
   Sweep s;
-  Problems problems;
-  if (!held.is_object() || !held.contains("source"))
-    problems.push_back({(dir / "sweep.json").string(), {}, "not a sweep directory's sweep.json"});
-  else
-    problems = parseSweep(held["source"].dump(), (dir / "sweep.json").string(),
-                          held.value("file", std::string(".")), s);
-  if (!problems.empty()) {
-    err << formatProblems(problems);
+  if (const std::string e = readSweepDirectory(dir, s); !e.empty()) {
+    err << "error: " << e << "\n";
     return 2;
   }
+  const SweepSummary summary = summarizeRuns(dir, s);
   std::error_code ec;
   fs::create_directories(dir / "summary", ec);
   Json conditions = Json::object();
-  std::map<std::string, std::vector<std::vector<double>>> by_condition;
   std::ostringstream md;
   md << "# " << s.name << "\n\n";
   if (!s.figure.empty()) md << "Thesis figure " << s.figure << ". ";
@@ -114,92 +169,57 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
   md << "\n|---|---|";
   for (size_t i = 0; i < s.windows.size(); ++i) md << "---|";
   md << "\n";
-  bool missing = false;
-  for (const SweepCondition& c : s.conditions) {
-    auto& seeds = by_condition[c.id];
-    Json absent = Json::array();
-    for (std::uint64_t seed : s.seeds) {
-      std::vector<double> r = episodeReturns(runPath(dir, c, seed));
-      if (static_cast<long>(r.size()) < s.episodes) absent.push_back(seed);
-      if (!r.empty()) seeds.push_back(std::move(r));
-    }
-    missing |= !absent.empty();
-    // Per episode, over the seeds that reached it.
+  for (const ConditionSummary& c : summary.conditions) {
     std::ostringstream csv;
     csv << "episode,mean,std,stderr,ci95_low,ci95_high,count,filtered\n";
-    std::vector<Stat> per;
-    for (long e = 0; e < s.episodes; ++e) {
-      std::vector<double> v;
-      for (const auto& r : seeds)
-        if (static_cast<long>(r.size()) > e) v.push_back(r[static_cast<size_t>(e)]);
-      if (v.empty()) break;
-      per.push_back(stat(v));
+    for (size_t e = 0; e < c.episodes.size(); ++e) {
+      const SeedStat& st = c.episodes[e];
+      csv << e << ',' << shortestNumber(st.mean) << ',' << shortestNumber(st.sd) << ','
+          << shortestNumber(st.se) << ',' << shortestNumber(st.mean - st.half) << ','
+          << shortestNumber(st.mean + st.half) << ',' << st.n << ','
+          << shortestNumber(c.filtered[e]) << '\n';
     }
-    std::vector<double> means;
-    for (const Stat& st : per) means.push_back(st.mean);
-    const std::vector<double> filtered = lowPass(means, s.filter_episodes);
-    for (size_t e = 0; e < per.size(); ++e)
-      csv << e << ',' << shortestNumber(per[e].mean) << ',' << shortestNumber(per[e].sd) << ','
-          << shortestNumber(per[e].se) << ',' << shortestNumber(per[e].mean - per[e].half) << ','
-          << shortestNumber(per[e].mean + per[e].half) << ',' << per[e].n << ','
-          << shortestNumber(filtered[e]) << '\n';
     writeFileAtomically(dir / "summary" / (c.id + ".csv"), csv.str());
     Json windows = Json::array();
-    md << "| " << c.id << " | " << s.seeds.size() - absent.size() << " of " << s.seeds.size() << " |";
-    for (const auto& [a, b] : s.windows) {
-      const Stat w = windowStat(seeds, a, b);
-      windows.push_back({{"first", a}, {"last", b}, {"mean", w.mean}, {"ci95", w.half}, {"seeds", w.n}});
-      md << " " << (w.n ? num(w.mean) + " ± " + num(w.half) : std::string("-")) << " |";
+    md << "| " << c.id << " | " << s.seeds.size() - c.seeds_incomplete.size() << " of "
+       << s.seeds.size() << " |";
+    for (const WindowMean& w : c.windows) {
+      windows.push_back({{"first", w.first}, {"last", w.last}, {"mean", w.stat.mean},
+                         {"ci95", w.stat.half}, {"seeds", w.stat.n}});
+      md << " "
+         << (w.stat.n ? summaryNumber(w.stat.mean) + " ± " + summaryNumber(w.stat.half)
+                      : std::string("-"))
+         << " |";
     }
     md << "\n";
-    conditions[c.id] = {{"seeds_incomplete", absent}, {"windows", windows}};
+    conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows}};
   }
   md << "\nWindow means are the mean over seeds of each seed's mean return in the window, ± the "
         "half-width of its 95% interval (Student's t).\n";
 
   Json claims = Json::array();
   bool all_hold = true;
-  if (!s.claims.empty()) md << "\n## Claims\n\n";
-  for (const SweepClaim& c : s.claims) {
-    const Stat a = windowStat(by_condition[c.condition], c.first, c.last);
-    Stat b;
-    bool holds = false;
-    std::string numbers = c.condition + " " + num(a.mean) + " ± " + num(a.half) + " (" +
-                          std::to_string(a.n) + " seeds)";
-    switch (c.kind) {
-      case SweepClaim::Kind::Above:
-      case SweepClaim::Kind::Below:
-        b = windowStat(by_condition[c.other], c.first, c.last);
-        holds = a.n && b.n && (c.kind == SweepClaim::Kind::Above ? a.mean > b.mean : a.mean < b.mean);
-        numbers += " vs " + c.other + " " +
-                   num(b.mean) + " ± " + num(b.half) + " (" + std::to_string(b.n) + " seeds)";
-        break;
-      case SweepClaim::Kind::AtLeast: holds = a.n && a.mean >= c.value; numbers += " vs bound " + num(c.value); break;
-      case SweepClaim::Kind::AtMost: holds = a.n && a.mean <= c.value; numbers += " vs bound " + num(c.value); break;
-    }
-    numbers += ", episodes " + std::to_string(c.first) + "-" + std::to_string(c.last);
-    all_hold &= holds;
-    claims.push_back({{"text", c.text}, {"thesis", c.thesis}, {"holds", holds}, {"numbers", numbers}});
-    md << "- **" << (holds ? "holds" : "does not hold") << "**: " << c.text << " (" << numbers
-       << "). Thesis: \"" << c.thesis << "\"\n";
-    out << (holds ? "holds: " : "does not hold: ") << c.text << " (" << numbers << ")\n";
+  if (!summary.claims.empty()) md << "\n## Claims\n\n";
+  for (const ClaimVerdict& v : summary.claims) {
+    all_hold &= v.holds;
+    claims.push_back({{"text", v.claim.text}, {"thesis", v.claim.thesis}, {"holds", v.holds},
+                      {"numbers", v.numbers}});
+    md << "- **" << (v.holds ? "holds" : "does not hold") << "**: " << v.claim.text << " ("
+       << v.numbers << "). Thesis: \"" << v.claim.thesis << "\"\n";
+    out << (v.holds ? "holds: " : "does not hold: ") << v.claim.text << " (" << v.numbers << ")\n";
   }
-  Json failures = Json::array();
-  if (std::string t; readInputFile(dir / "failures.json", kMaxInputFileBytes, t).empty()) {
-    const Json f = Json::parse(t, nullptr, false);
-    if (f.is_array()) failures = f;
-  }
-  if (!failures.empty()) {
+  if (!summary.failures.empty()) {
     md << "\n## Failed runs\n\n";
-    for (const Json& f : failures)
+    for (const Json& f : summary.failures)
       md << "- " << f.value("condition", std::string()) << " seed " << f.value("seed", 0)
          << ": " << f.value("error", std::string()) << "\n";
   }
-  const Json summary = {{"name", s.name},        {"figure", s.figure},
-                        {"conditions", conditions}, {"claims", claims},
-                        {"failures", failures}};
-  writeFileAtomically(dir / "summary" / "summary.json", summary.dump(2) + "\n");
+  const Json result = {{"name", s.name},        {"figure", s.figure},
+                       {"conditions", conditions}, {"claims", claims},
+                       {"failures", summary.failures}};
+  writeFileAtomically(dir / "summary" / "summary.json", result.dump(2) + "\n");
   writeFileAtomically(dir / "summary" / "summary.md", md.str());
+  const bool missing = !summary.complete();
   out << "summary of " << s.conditions.size() << " conditions in " << (dir / "summary").string()
       << (missing ? " (some runs are not complete)" : "") << "\n";
   return all_hold && !missing ? 0 : 1;
