@@ -21,6 +21,7 @@ add_library(skygraph_app STATIC
   run/run_controller.cpp
   run/maze_sampler.cpp
   run/probes.cpp
+  run/sweep_follower.cpp
   window/main_window.cpp
   window/composite_editor.cpp
   window/start_page.cpp

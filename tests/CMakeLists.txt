@@ -14,6 +14,11 @@ function(skygraph_test_suite name)
 endfunction()
 
 skygraph_test_suite(engine_tests ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+# The report draws its figures with skygraph-plot, built with the app beside skygraph-run.
+if(TARGET skygraph-plot)
+  add_dependencies(engine_tests skygraph-plot)
+  target_compile_definitions(engine_tests PRIVATE SKYGRAPH_HAVE_PLOT=1)
+endif()
 skygraph_test_suite(nodes_tests ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*.cpp)
 skygraph_test_suite(sims_tests ${CMAKE_CURRENT_SOURCE_DIR}/sims/*.cpp)
 skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
@@ -31,7 +36,9 @@ if(SKYGRAPH_BUILD_APP)
     target_compile_definitions(app_${name} PRIVATE
       SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       SKYGRAPH_APP_BINARY="$<TARGET_FILE:skygraph>"
-      SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>")
+      SKYGRAPH_RUN_BINARY="$<TARGET_FILE:skygraph-run>"
+      SKYGRAPH_PLOT_BINARY="$<TARGET_FILE:skygraph-plot>")
+    add_dependencies(app_${name} skygraph-run skygraph-plot)
     add_test(NAME app.${name} COMMAND app_${name})
     set_tests_properties(app.${name} PROPERTIES
       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=/tmp;HOME=${CMAKE_BINARY_DIR}/app-test-home"

@@ -295,6 +295,18 @@ void LearningCurvePlot::appendEpisode(int run, double episode, double control_st
   scheduleReplot();
 }
 
+void LearningCurvePlot::clearRun(int run) {
+  if (run < 0 || run >= runCount()) return;
+  Run& r = runs_[static_cast<std::size_t>(run)];
+  r.points.clear();
+  r.smoothed.clear();
+  r.ema = DebiasedEma(smoothing_);
+  rebuildRunGraphs(r);
+  groups_[static_cast<std::size_t>(r.group)].dirty = true;
+  updateLegendNames();
+  scheduleReplot();
+}
+
 double LearningCurvePlot::xOf(const Point& p) const {
   switch (x_axis_) {
     case XAxis::ControlSteps: return p.control_steps;

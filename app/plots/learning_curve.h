@@ -47,6 +47,8 @@ class LearningCurvePlot : public QWidget {
   int pointCount(int run) const;
   void renameRun(int run, const QString& name);
   void appendEpisode(int run, double episode, double control_steps, double wall_time, double value);
+  // Drops a run's episodes (its file was cut back), keeping the run and its place.
+  void clearRun(int run);
 
   void setXAxis(XAxis mode);
   XAxis xAxis() const { return x_axis_; }

@@ -71,7 +71,10 @@ QString runCount(const Sweep& s, const ConditionSummary& c) {
 SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
     : plot_(std::make_unique<QCustomPlot>()), title_(figureTitle(sweep)) {
   QCustomPlot* p = plot_.get();
+  // A widget never shown gets no resize event: the layout's size is set here, so that the
+  // figure's axes map values as the PNG and the SVG draw them.
   p->resize(kSize);
+  p->setViewport(QRect(QPoint(0, 0), kSize));
   p->setBackground(Qt::white);
   p->setAntialiasedElements(QCP::aePlottables | QCP::aeFills | QCP::aeLegendItems);
   p->setAutoAddPlottableToLegend(false);

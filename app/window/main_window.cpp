@@ -45,10 +45,12 @@
 #include "app/robot/robot_view.h"
 #include "app/run/maze_sampler.h"
 #include "app/run/probes.h"
+#include "app/run/sweep_follower.h"
 #include "app/window/composite_editor.h"
 #include "app/window/start_page.h"
 #include "engine/run/atomic_file.h"
 #include "engine/run/episodes_csv.h"
+#include "engine/sweep/sweep_directory.h"
 
 namespace skygraph::app {
 
@@ -467,7 +469,8 @@ void MainWindow::buildActions() {
   });
   open_sweep->setObjectName("openSweep");
   open_sweep->setToolTip(tr("Plots every run of a sweep directory (skygraph-run sweep), each "
-                            "condition as the mean of its seeds with a band"));
+                            "condition as the mean of its seeds with a band; a sweep still "
+                            "running is followed until it finishes"));
   plot_run->setToolTip(tr("Adds the learning curve of a run directory (from this app or "
                           "skygraph-run) to the plot"));
   applyRecordFolder();
@@ -532,34 +535,39 @@ QString MainWindow::plotRunDirectory(const QString& dir) {
 }
 
 QString MainWindow::openSweep(const QString& dir) {
-  QFile f(dir + "/sweep.json");
-  if (!f.open(QIODevice::ReadOnly))
-    return tr("%1 has no sweep.json: it is not a sweep directory (skygraph-run sweep makes one)")
-        .arg(dir);
-  const Json held = Json::parse(f.readAll().toStdString(), nullptr, false);
-  if (!held.is_object() || !held.contains("plan") || !held["plan"].is_object() ||
-      !held["plan"].value("conditions", Json()).is_array() ||
-      !held["plan"].value("seeds", Json()).is_array())
-    return tr("%1/sweep.json is not a sweep directory's record").arg(dir);
-  int runs = 0;
-  for (const Json& c : held["plan"]["conditions"]) {
-    const QString id = QString::fromStdString(c.value("id", std::string()));
-    for (const Json& seed : held["plan"]["seeds"]) {
-      const QString run = QString("%1/%2/seed-%3").arg(dir, id).arg(seed.dump().c_str());
-      std::vector<EpisodeRow> rows;
-      if (!readEpisodesCsv(run.toStdString(), rows).empty() || rows.empty()) continue;  // not begun
-      const int i = plot_->addRun(QString("%1 seed %2").arg(id).arg(seed.dump().c_str()), id);
-      for (const EpisodeRow& r : rows) plot_->appendEpisode(i, r.episode, r.steps, r.wall_time, r.ret);
-      ++runs;
-    }
-  }
-  if (runs == 0) return tr("%1: no run of this sweep has episodes yet").arg(dir);
+  Sweep sweep;
+  if (const std::string e = readSweepDirectory(dir.toStdString(), sweep); !e.empty())
+    return QString::fromStdString(e);
+  dropSweep();
+  plot_->clear();
+  plot_run_ = -1;
+  const QString name = QString::fromStdString(sweep.name);
+  follower_ = new SweepFollower(dir, std::move(sweep), plot_, this);
   // Conditions as the thesis draws them: the mean over seeds, with a band.
   plot_->setAggregate(LearningCurvePlot::Aggregate::MeanStderr);
-  status_->setText(tr("Plotted %1 runs of the sweep '%2'")
-                       .arg(runs)
-                       .arg(QString::fromStdString(held.value("name", std::string()))));
+  const auto report = [this, name] {
+    if (!follower_) return;
+    const QString runs = tr("%1 runs of the sweep '%2'").arg(follower_->runsBegun()).arg(name);
+    status_->setText(follower_->following()
+                         ? tr("Following %1: %2 of %3 episodes")
+                               .arg(runs)
+                               .arg(follower_->episodesRead())
+                               .arg(follower_->episodesPlanned())
+                         : tr("Plotted %1").arg(runs));
+  };
+  connect(follower_, &SweepFollower::progressed, this, report);
+  connect(follower_, &SweepFollower::finished, this, report);
+  if (!follower_->following() && follower_->runsBegun() == 0) {
+    dropSweep();
+    return tr("%1: no run of this sweep has episodes yet").arg(dir);
+  }
+  report();
   return {};
+}
+
+void MainWindow::dropSweep() {
+  delete follower_;
+  follower_ = nullptr;
 }
 
 QString MainWindow::runFolder() const {
@@ -709,6 +717,7 @@ void MainWindow::resetViews() {
   ++view_generation_;
   preview_ = false;
   runner_->stop();
+  dropSweep();  // it adds to the plot by the plot's run numbers
   plot_->clear();
   plot_run_ = -1;
   maze_->clear();

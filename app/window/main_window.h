@@ -32,6 +32,7 @@ class ProbePlot;
 class Probes;
 class StartPage;
 class FindBar;
+class SweepFollower;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -95,8 +96,10 @@ class MainWindow : public QMainWindow {
   // Adds the learning curve of a run directory's episodes.csv to the plot; an error naming the
   // file and line, or empty.
   QString plotRunDirectory(const QString& dir);
-  // Adds every run of a sweep directory, each condition a group the plot averages with a band.
+  // Plots every run of a sweep directory, each condition a group the plot averages with a
+  // band, and follows a sweep still running until its status.json says it finished.
   QString openSweep(const QString& dir);
+  SweepFollower* sweepFollower() const { return follower_; }
   const QString& lastRunDirectory() const { return last_run_dir_; }
   // Loads the recovery copy left by a session that did not close normally; false if none.
   bool restoreRecovery();
@@ -170,6 +173,8 @@ class MainWindow : public QMainWindow {
   QString last_run_dir_;
   QAction* record_ = nullptr;
   QAction* open_run_folder_ = nullptr;
+  SweepFollower* follower_ = nullptr;  // the sweep the plot shows, if any
+  void dropSweep();
   void applyRecordFolder();
   // The open graph is loaded paused only to show its maze or robot: Run starts a fresh run.
   bool preview_ = false;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "engine/file/input_file.h"
 
@@ -12,6 +14,28 @@ namespace skygraph {
 namespace {
 const char* const kHeader = "episode,return,steps,actions,sim_time,wall_time";
 constexpr std::uintmax_t kMaxBytes = std::uintmax_t{1} << 30;
+// One row of the file, line `n`, or an error naming it.
+std::string parseRow(const std::string& line, const std::string& name, long n, EpisodeRow& row) {
+  static const char* const kColumns[] = {"episode", "return", "steps",
+                                         "actions", "sim_time", "wall_time"};
+  double v[6];
+  const char* p = line.data();
+  const char* const end = line.data() + line.size();
+  const long columns = std::count(line.begin(), line.end(), ',') + 1;
+  if (columns != 6)
+    return name + ":" + std::to_string(n) + ": " + std::to_string(columns) + " columns, not 6";
+  for (int c = 0; c < 6; ++c) {
+    const char* comma = std::find(p, end, ',');
+    const auto r = std::from_chars(p, comma, v[c]);
+    if (r.ec != std::errc() || r.ptr != comma || !std::isfinite(v[c]))
+      return name + ":" + std::to_string(n) + ": " + kColumns[c] + " '" +
+             std::string(p, comma).substr(0, 40) + "' is not a number";
+    if (comma != end) p = comma + 1;
+  }
+  row = {v[0], v[1], v[2], v[3], v[4], v[5]};
+  return {};
+}
+
 }  // namespace
 
 std::string readEpisodesCsv(const std::filesystem::path& run_dir, std::vector<EpisodeRow>& rows) {
@@ -27,25 +51,11 @@ std::string readEpisodesCsv(const std::filesystem::path& run_dir, std::vector<Ep
   std::string line;
   if (!std::getline(in, line) || line != kHeader)
     return name + ":1: the header is not " + kHeader;
-  static const char* const kColumns[] = {"episode", "return", "steps",
-                                         "actions", "sim_time", "wall_time"};
   for (long n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    double v[6];
-    const char* p = line.data();
-    const char* const end = line.data() + line.size();
-    const long columns = std::count(line.begin(), line.end(), ',') + 1;
-    if (columns != 6)
-      return name + ":" + std::to_string(n) + ": " + std::to_string(columns) + " columns, not 6";
-    for (int c = 0; c < 6; ++c) {
-      const char* comma = std::find(p, end, ',');
-      const auto r = std::from_chars(p, comma, v[c]);
-      if (r.ec != std::errc() || r.ptr != comma || !std::isfinite(v[c]))
-        return name + ":" + std::to_string(n) + ": " + kColumns[c] + " '" +
-               std::string(p, comma).substr(0, 40) + "' is not a number";
-      if (comma != end) p = comma + 1;
-    }
-    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
+    EpisodeRow row;
+    if (std::string e = parseRow(line, name, n, row); !e.empty()) return e;
+    rows.push_back(row);
   }
   return {};
 }
@@ -57,6 +67,47 @@ std::vector<double> episodeReturns(const std::filesystem::path& run_dir) {
   r.reserve(rows.size());
   for (const EpisodeRow& row : rows) r.push_back(row.ret);
   return r;
+}
+
+EpisodesCsvTail::EpisodesCsvTail(std::filesystem::path run_dir)
+    : file_(std::move(run_dir) / "episodes.csv") {}
+
+std::string EpisodesCsvTail::read(std::vector<EpisodeRow>& rows, bool& restarted) {
+  restarted = false;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file_, ec);
+  if (ec || size == offset_) return {};
+  if (size < offset_) {
+    restarted = true;
+    rows.clear();
+    offset_ = 0;
+    rows_ = 0;
+  }
+  std::ifstream in(file_, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset_));
+  std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size - offset_, kMaxBytes)), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  const std::string name = file_.string();
+  size_t at = 0;
+  for (size_t nl; (nl = text.find('\n', at)) != std::string::npos; at = nl + 1) {
+    const std::string line = text.substr(at, nl - at);
+    if (offset_ + at == 0) {
+      if (line != kHeader) return name + ":1: the header is not " + kHeader;
+      continue;
+    }
+    if (!line.empty()) {
+      EpisodeRow row;
+      if (std::string e = parseRow(line, name, rows_ + 2, row); !e.empty()) {
+        offset_ += at;
+        return e;
+      }
+      rows.push_back(row);
+      ++rows_;
+    }
+  }
+  offset_ += at;
+  return {};
 }
 
 }  // namespace skygraph

@@ -2,6 +2,7 @@
 // and the app): for the app's plots, a sweep's summary and benchmarks alike.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,5 +19,22 @@ std::string readEpisodesCsv(const std::filesystem::path& run_dir, std::vector<Ep
 
 // The return column alone, as far as the file reads (empty when it does not).
 std::vector<double> episodeReturns(const std::filesystem::path& run_dir);
+
+// Follows the episodes.csv of a run that is still going: each read() parses only the bytes
+// appended since the last, whole lines only (a row being written waits for the next read).
+class EpisodesCsvTail {
+ public:
+  explicit EpisodesCsvTail(std::filesystem::path run_dir);
+  // Appends the new rows to `rows`. `restarted` is set when the file shrank (a resumed run cut
+  // it back to its checkpoint): then `rows` holds the file's rows from the start. A file not
+  // there yet is no error; a bad row is, naming the file and line, and is read again next time.
+  std::string read(std::vector<EpisodeRow>& rows, bool& restarted);
+  long rowsRead() const { return rows_; }
+
+ private:
+  std::filesystem::path file_;
+  std::uintmax_t offset_ = 0;  // bytes parsed
+  long rows_ = 0;
+};
 
 }  // namespace skygraph
