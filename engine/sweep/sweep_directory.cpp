@@ -6,9 +6,12 @@ namespace skygraph {
 
 std::string readSweepDirectory(const std::filesystem::path& dir, Sweep& sweep) {
   const std::filesystem::path file = dir / "sweep.json";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    return dir.string() + " has no sweep.json: it is not a sweep directory (skygraph-run sweep makes one)";
   std::string text;
   if (const std::string e = readInputFile(file, kMaxInputFileBytes, text); !e.empty())
-    return file.string() + ": " + e + " (is this a sweep directory? skygraph-run sweep writes one)";
+    return file.string() + ": " + e;
   const Json held = Json::parse(text, nullptr, false);
   if (!held.is_object() || !held.contains("source"))
     return file.string() + ": not a sweep directory's sweep.json";

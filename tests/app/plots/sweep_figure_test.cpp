@@ -194,7 +194,7 @@ class SweepFigureTest : public QObject {
   void badInputIsNamedWithExit2() {
     Result r = plot({tmp_.path()}, tmp_.path());
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains(tmp_.path() + "/sweep.json") && r.err.contains("is this a sweep directory"),
+    QVERIFY2(r.err.contains(tmp_.path() + " has no sweep.json: it is not a sweep directory"),
              qPrintable(r.err));
     r = plot({sweep_, "--out", tmp_.path() + "/no/such/folder/figure"}, tmp_.path());
     QCOMPARE(r.code, 2);
