@@ -77,37 +77,56 @@ std::string EpisodesCsvTail::read(std::vector<EpisodeRow>& rows, bool& restarted
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file_, ec);
   if (ec || size == offset_) return {};
-  if (size < offset_) {
+  // Cut back: read from the start. A file cut back and grown past where the last read stopped
+  // shows as a first new row that is not the next episode.
+  if (size < offset_ || !readFrom(offset_, size, rows, true)) {
     restarted = true;
     rows.clear();
     offset_ = 0;
     rows_ = 0;
+    readFrom(0, size, rows, false);
   }
+  return error_;
+}
+
+bool EpisodesCsvTail::readFrom(std::uintmax_t from, std::uintmax_t size, std::vector<EpisodeRow>& rows,
+                               bool check_continues) {
+  error_.clear();
+  // The byte before `from` too: where the last read stopped, a line ended.
+  const std::uintmax_t back = from > 0 ? 1 : 0;
   std::ifstream in(file_, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(offset_));
-  std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size - offset_, kMaxBytes)), '\0');
+  in.seekg(static_cast<std::streamoff>(from - back));
+  std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size - from + back, kMaxBytes)), '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<size_t>(in.gcount()));
+  if (back && check_continues && (text.empty() || text[0] != '\n')) return false;
+  text.erase(0, back);
   const std::string name = file_.string();
+  const size_t before = rows.size();
   size_t at = 0;
   for (size_t nl; (nl = text.find('\n', at)) != std::string::npos; at = nl + 1) {
     const std::string line = text.substr(at, nl - at);
-    if (offset_ + at == 0) {
-      if (line != kHeader) return name + ":1: the header is not " + kHeader;
+    if (from + at == 0) {
+      if (line != kHeader) {
+        error_ = name + ":1: the header is not " + kHeader;
+        return true;
+      }
       continue;
     }
-    if (!line.empty()) {
-      EpisodeRow row;
-      if (std::string e = parseRow(line, name, rows_ + 2, row); !e.empty()) {
-        offset_ += at;
-        return e;
-      }
-      rows.push_back(row);
-      ++rows_;
+    if (line.empty()) continue;
+    EpisodeRow row;
+    const std::string e = parseRow(line, name, rows_ + 2, row);
+    if (check_continues && rows.size() == before && e.empty() && row.episode != static_cast<double>(rows_))
+      return false;
+    if (!e.empty()) {
+      error_ = e;  // read again next time, from this row
+      break;
     }
+    rows.push_back(row);
+    ++rows_;
   }
-  offset_ += at;
-  return {};
+  offset_ = from + at;
+  return true;
 }
 
 }  // namespace skygraph

@@ -32,9 +32,15 @@ class EpisodesCsvTail {
   long rowsRead() const { return rows_; }
 
  private:
+  // Parses rows from byte `from` on; false (having taken nothing) when `check_continues` and
+  // the first row there is not the next episode.
+  bool readFrom(std::uintmax_t from, std::uintmax_t size, std::vector<EpisodeRow>& rows,
+                bool check_continues);
+
   std::filesystem::path file_;
   std::uintmax_t offset_ = 0;  // bytes parsed
   long rows_ = 0;
+  std::string error_;
 };
 
 }  // namespace skygraph
