@@ -99,6 +99,9 @@ SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
     axis->grid()->setZeroLinePen(QPen(QColor(0, 0, 0, 28), 1));
   }
   for (QCPAxis* axis : {p->xAxis2, p->yAxis2}) axis->grid()->setVisible(false);
+  // Room on the right for the last episode's label, which QCustomPlot leaves out when clipped.
+  rect->setAutoMargins(QCP::msLeft | QCP::msTop | QCP::msBottom);
+  rect->setMargins(QMargins(0, 0, 24, 0));
   p->xAxis->setLabel(QStringLiteral("episode"));
   p->yAxis->setLabel(QStringLiteral("return"));
 
@@ -181,14 +184,23 @@ SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
     }
     series_.push_back(series);
   }
-  // The band's own entry says what it is.
+  // The band's own entry, on a line of its own beneath, says what it is.
   QCPGraph* band = p->addGraph();
   band->setPen(Qt::NoPen);
   band->setBrush(QColor(0, 0, 0, 48));
-  band->setName(QStringLiteral("band: 95% interval of the mean"));
-  band->addToLegend();
+  band->setName(QStringLiteral("shaded: 95% interval of the mean (Student's t)"));
+  auto* band_legend = new QCPLegend;
+  row->addElement(1, 1, band_legend);
+  band_legend->setFont(legend->font());
+  band_legend->setTextColor(Qt::black);
+  band_legend->setBorderPen(Qt::NoPen);
+  band_legend->setBrush(Qt::NoBrush);
+  band_legend->setIconSize(legend->iconSize());
+  band_legend->setMargins(QMargins(0, 0, 0, 0));
+  band_legend->addItem(new QCPPlottableLegendItem(band_legend, band));
 
-  p->xAxis->setRange(0, std::max<double>(1, static_cast<double>(sweep.episodes - 1)));
+  // To the sweep's last episode and its round end (0-1000 for episodes 0-999).
+  p->xAxis->setRange(0, std::max<double>(1, static_cast<double>(sweep.episodes)));
   if (std::isfinite(low)) {
     const double pad = std::max(1e-9, (high - low) * 0.04);
     p->yAxis->setRange(low - pad, high + pad);

@@ -184,7 +184,7 @@ class SweepFigureTest : public QObject {
                qPrintable("no band in " + name));
     }
     QVERIFY(text.contains("high (3 runs)") && text.contains("low (3 runs)"));
-    QVERIFY(text.contains("band: 95% interval of the mean"));
+    QVERIFY(text.contains("shaded: 95% interval of the mean (Student&apos;s t)") || text.contains("shaded: 95% interval of the mean (Student's t)"));
 
     // --format png writes the PNG only.
     QVERIFY(plot({sweep_, "--out", stem + "-only", "--format", "png"}, tmp_.path()).code == 0);
