@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   if (const std::string e = skygraph::readSweepDirectory(dir, sweep); !e.empty()) return fail(e);
   const skygraph::SweepSummary summary = skygraph::summarizeRuns(dir, sweep);
   if (summary.runsBegun() == 0)
-    return fail(dir + ": no run of the sweep '" + sweep.name + "' has finished an episode yet (0 of " +
+    return fail(dir + ": no run of the sweep '" + sweep.name +
+                "' has finished an episode yet (0 of " +
                 std::to_string(sweep.conditions.size() * sweep.seeds.size()) +
                 " runs begun): nothing to plot");
   if (stem.empty()) {
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
     const QByteArray bytes = std::string(ext) == ".png" ? figure.png() : figure.svg();
     if (bytes.isEmpty()) return fail(std::string("cannot draw the ") + (ext + 1) + " figure");
     const std::string path = stem + ext;
-    if (const std::string e = skygraph::writeFileAtomically(path, std::string_view(bytes.constData(), static_cast<size_t>(bytes.size())));
+    if (const std::string e = skygraph::writeFileAtomically(
+            path, std::string_view(bytes.constData(), static_cast<size_t>(bytes.size())));
         !e.empty())
       return fail("cannot write the figure: " + e);
     written.push_back(path);

@@ -11,7 +11,8 @@ QByteArray plotPng(QCustomPlot* plot, int width, int height, double scale) {
   const QImage image = plot->toPixmap(width, height, scale).toImage();
   QByteArray bytes;
   QBuffer buffer(&bytes);
-  if (image.isNull() || !buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG")) return {};
+  if (image.isNull() || !buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+    return {};
   return bytes;
 }
 

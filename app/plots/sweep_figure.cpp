@@ -52,24 +52,18 @@ QFont font(int pixels, bool bold = false) {
   return f;
 }
 
-QString figureTitle(const Sweep& s) {
-  const QString name = QString::fromStdString(s.name);
-  if (s.figure.empty()) return name;
-  const QString prefix = QStringLiteral("Figure %1").arg(QString::fromStdString(s.figure));
-  return name.startsWith(prefix) ? name : prefix + ": " + name;
-}
-
 QString runCount(const Sweep& s, const ConditionSummary& c) {
   const std::size_t complete = s.seeds.size() - c.seeds_incomplete.size();
   if (complete == c.runs_begun)
-    return c.runs_begun == 1 ? QStringLiteral("1 run") : QStringLiteral("%1 runs").arg(c.runs_begun);
+    return c.runs_begun == 1 ? QStringLiteral("1 run")
+                             : QStringLiteral("%1 runs").arg(c.runs_begun);
   return QStringLiteral("%1 runs, %2 complete").arg(c.runs_begun).arg(complete);
 }
 
 }  // namespace
 
 SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
-    : plot_(std::make_unique<QCustomPlot>()), title_(figureTitle(sweep)) {
+    : plot_(std::make_unique<QCustomPlot>()), title_(QString::fromStdString(sweepTitle(sweep))) {
   QCustomPlot* p = plot_.get();
   // A widget never shown gets no resize event: the layout's size is set here, so that the
   // figure's axes map values as the PNG and the SVG draw them.
@@ -179,7 +173,8 @@ SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
       series.curve = p->addGraph();
       series.curve->setPen(curvePen(k));
       series.curve->setData(keys, mean, true);
-      series.curve->setName(QStringLiteral("%1 (%2)").arg(QString::fromStdString(c.id), runCount(sweep, c)));
+      series.curve->setName(
+          QStringLiteral("%1 (%2)").arg(QString::fromStdString(c.id), runCount(sweep, c)));
       series.curve->addToLegend();
     }
     series_.push_back(series);
@@ -210,18 +205,28 @@ SweepFigure::SweepFigure(const Sweep& sweep, const SweepSummary& summary)
 
 SweepFigure::~SweepFigure() = default;
 
-QByteArray SweepFigure::png() const { return plotPng(plot_.get(), kSize.width(), kSize.height(), kPngScale); }
+QByteArray SweepFigure::png() const {
+  return plotPng(plot_.get(), kSize.width(), kSize.height(), kPngScale);
+}
 
-QByteArray SweepFigure::svg() const { return plotSvg(plot_.get(), kSize.width(), kSize.height(), title_); }
+QByteArray SweepFigure::svg() const {
+  return plotSvg(plot_.get(), kSize.width(), kSize.height(), title_);
+}
 
 QCPGraph* SweepFigure::curve(int condition) const {
-  return condition >= 0 && condition < static_cast<int>(series_.size()) ? series_[static_cast<size_t>(condition)].curve : nullptr;
+  return condition >= 0 && condition < static_cast<int>(series_.size())
+             ? series_[static_cast<size_t>(condition)].curve
+             : nullptr;
 }
 QCPGraph* SweepFigure::bandLow(int condition) const {
-  return condition >= 0 && condition < static_cast<int>(series_.size()) ? series_[static_cast<size_t>(condition)].low : nullptr;
+  return condition >= 0 && condition < static_cast<int>(series_.size())
+             ? series_[static_cast<size_t>(condition)].low
+             : nullptr;
 }
 QCPGraph* SweepFigure::bandHigh(int condition) const {
-  return condition >= 0 && condition < static_cast<int>(series_.size()) ? series_[static_cast<size_t>(condition)].high : nullptr;
+  return condition >= 0 && condition < static_cast<int>(series_.size())
+             ? series_[static_cast<size_t>(condition)].high
+             : nullptr;
 }
 
 }  // namespace skygraph::app

@@ -5,7 +5,8 @@
 
 namespace skygraph::app {
 
-SweepFollower::SweepFollower(const QString& dir, Sweep sweep, LearningCurvePlot* plot, QObject* parent)
+SweepFollower::SweepFollower(const QString& dir, Sweep sweep, LearningCurvePlot* plot,
+                             QObject* parent)
     : QObject(parent), dir_(dir.toStdString()), sweep_(std::move(sweep)), plot_(plot) {
   for (const SweepCondition& c : sweep_.conditions)
     for (std::uint64_t seed : sweep_.seeds)

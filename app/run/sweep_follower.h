@@ -24,7 +24,8 @@ class SweepFollower : public QObject {
   static constexpr int kIntervalMs = 500;
 
   // Reads what is there now; follows on when the sweep has not finished.
-  SweepFollower(const QString& dir, Sweep sweep, LearningCurvePlot* plot, QObject* parent = nullptr);
+  SweepFollower(const QString& dir, Sweep sweep, LearningCurvePlot* plot,
+                QObject* parent = nullptr);
 
   bool following() const { return timer_.isActive(); }
   void stop() { timer_.stop(); }

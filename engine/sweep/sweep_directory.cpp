@@ -8,7 +8,8 @@ std::string readSweepDirectory(const std::filesystem::path& dir, Sweep& sweep) {
   const std::filesystem::path file = dir / "sweep.json";
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
-    return dir.string() + " has no sweep.json: it is not a sweep directory (skygraph-run sweep makes one)";
+    return dir.string() +
+           " has no sweep.json: it is not a sweep directory (skygraph-run sweep makes one)";
   std::string text;
   if (const std::string e = readInputFile(file, kMaxInputFileBytes, text); !e.empty())
     return file.string() + ": " + e;

@@ -336,6 +336,12 @@ fs::path runPath(const fs::path& dir, const SweepCondition& c, std::uint64_t see
   return dir / c.id / ("seed-" + std::to_string(seed));
 }
 
+std::string sweepTitle(const Sweep& s) {
+  const std::string prefix = "Figure " + s.figure;
+  if (s.figure.empty() || s.name.rfind(prefix, 0) == 0) return s.name;
+  return prefix + ": " + s.name;
+}
+
 Json sweepPlan(const Sweep& s) {
   Json conditions = Json::array();
   for (const SweepCondition& c : s.conditions) {

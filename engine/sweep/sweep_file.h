@@ -70,4 +70,7 @@ std::filesystem::path runPath(const std::filesystem::path& dir, const SweepCondi
                               std::uint64_t seed);
 Json sweepPlan(const Sweep& sweep);
 
+// The title of the sweep's figure: "Figure 4.4: " and its name, unless the name starts so.
+std::string sweepTitle(const Sweep& sweep);
+
 }  // namespace skygraph

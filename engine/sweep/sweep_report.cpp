@@ -8,7 +8,6 @@
 #include <cctype>
 #include <cerrno>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "engine/run/atomic_file.h"
@@ -37,12 +36,14 @@ struct Page {
 
 std::string fileSafe(const std::string& s) {
   std::string r;
-  for (char c : s) r += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  for (char c : s)
+    r += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
   return r;
 }
 
 // Runs `binary args` and waits; its stderr comes back in `messages`. -1 when it cannot start.
-int runProgram(const fs::path& binary, const std::vector<std::string>& args, std::string& messages) {
+int runProgram(const fs::path& binary, const std::vector<std::string>& args,
+               std::string& messages) {
   int pipe_fd[2];
   if (pipe2(pipe_fd, O_CLOEXEC) != 0) return -1;
   std::vector<std::string> all = {binary.filename().string()};
@@ -79,12 +80,6 @@ int runProgram(const fs::path& binary, const std::vector<std::string>& args, std
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string title(const Sweep& s) {
-  const std::string prefix = "Figure " + s.figure;
-  if (s.figure.empty() || s.name.rfind(prefix, 0) == 0) return s.name;
-  return prefix + ": " + s.name;
-}
-
 std::string claimCount(const std::vector<Entry>& entries) {
   size_t holding = 0, all = 0;
   for (const Entry& e : entries)
@@ -98,16 +93,17 @@ std::string claimCount(const std::vector<Entry>& entries) {
 void writeEntry(std::ostream& md, const Entry& e, bool own_heading) {
   const Sweep& s = e.sweep;
   const SweepSummary& sum = e.summary;
-  if (own_heading) md << "## " << title(s) << "\n\n";
+  if (own_heading) md << "## " << sweepTitle(s) << "\n\n";
   if (!s.description.empty()) md << s.description << "\n\n";
   const size_t runs = s.conditions.size() * s.seeds.size();
   size_t complete = runs;
   for (const ConditionSummary& c : sum.conditions) complete -= c.seeds_incomplete.size();
-  md << "Sweep directory `" << fs::absolute(e.dir).lexically_normal().string() << "`: "
-     << s.conditions.size() << " conditions × " << s.seeds.size() << " seeds, " << s.episodes
-     << " episodes per run; ";
+  md << "Sweep directory `" << fs::absolute(e.dir).lexically_normal().string()
+     << "`: " << s.conditions.size() << " conditions × " << s.seeds.size() << " seeds, "
+     << s.episodes << " episodes per run; ";
   if (s.filter_episodes > 0)
-    md << "curves low-pass filtered with a time constant of " << s.filter_episodes << " episodes.\n\n";
+    md << "curves low-pass filtered with a time constant of " << s.filter_episodes
+       << " episodes.\n\n";
   else
     md << "curves not filtered.\n\n";
   if (!sum.complete()) {
@@ -123,7 +119,7 @@ void writeEntry(std::ostream& md, const Entry& e, bool own_heading) {
     md << " run `skygraph-run sweep` on its file again to finish them.\n\n";
   }
   if (e.figure.empty())
-    md << "![" << title(s) << "](" << e.png << ")\n\n"
+    md << "![" << sweepTitle(s) << "](" << e.png << ")\n\n"
        << "*Mean return per episode over each condition's seeds; the band is the 95% interval "
           "of the mean (Student's t).*\n\n";
   else
@@ -179,10 +175,12 @@ int writeSweepReport(const ReportOptions& o, std::ostream& out, std::ostream& er
       continue;
     }
     e.summary = summarizeRuns(dir, e.sweep);
-    const std::string stem = e.sweep.figure.empty()
-                                 ? "sweep-" + fileSafe(fs::absolute(dir).lexically_normal().filename().string())
-                                 : "figure-" + fileSafe(e.sweep.figure);
-    auto it = std::find_if(pages.begin(), pages.end(), [&](const Page& p) { return p.stem == stem; });
+    const std::string stem =
+        e.sweep.figure.empty()
+            ? "sweep-" + fileSafe(fs::absolute(dir).lexically_normal().filename().string())
+            : "figure-" + fileSafe(e.sweep.figure);
+    auto it =
+        std::find_if(pages.begin(), pages.end(), [&](const Page& p) { return p.stem == stem; });
     if (it == pages.end()) {
       pages.push_back({e.sweep.figure, stem, {}});
       it = std::prev(pages.end());
@@ -219,24 +217,27 @@ int writeSweepReport(const ReportOptions& o, std::ostream& out, std::ostream& er
                    "); it is built with the app. Then run the report again.";
       } else {
         std::string messages;
-        const int code = runProgram(o.plot_binary,
-                                    {e.dir.string(), "--out", (o.out_dir / stem).string(), "--format", "png"},
-                                    messages);
+        const int code = runProgram(
+            o.plot_binary,
+            {e.dir.string(), "--out", (o.out_dir / stem).string(), "--format", "png"}, messages);
         if (code != 0) {
           while (!messages.empty() && messages.back() == '\n') messages.pop_back();
-          e.figure = "skygraph-plot failed (exit " + std::to_string(code) + ")" +
-                     (messages.empty() ? std::string() : ": " + messages.substr(messages.rfind('\n') + 1));
+          e.figure =
+              "skygraph-plot failed (exit " + std::to_string(code) + ")" +
+              (messages.empty() ? std::string() : ": " + messages.substr(messages.rfind('\n') + 1));
           err << "error: figure of " << e.dir.string() << ": " << e.figure << "\n";
         }
       }
       figures_missing |= !e.figure.empty();
     }
     std::ostringstream md;
-    md << "# " << (p.figure.empty() ? title(p.entries.front().sweep) : "Figure " + p.figure) << "\n\n";
+    md << "# " << (p.figure.empty() ? sweepTitle(p.entries.front().sweep) : "Figure " + p.figure)
+       << "\n\n";
     md << "[Index](index.md)\n\n";
     const bool own_heading = p.entries.size() > 1 || !p.figure.empty();
     for (const Entry& e : p.entries) writeEntry(md, e, own_heading);
-    if (const std::string e = writeFileAtomically(o.out_dir / (p.stem + ".md"), md.str()); !e.empty()) {
+    if (const std::string e = writeFileAtomically(o.out_dir / (p.stem + ".md"), md.str());
+        !e.empty()) {
       err << "error: " << e << "\n";
       return 3;
     }
@@ -244,8 +245,8 @@ int writeSweepReport(const ReportOptions& o, std::ostream& out, std::ostream& er
 
   std::ostringstream index;
   index << "# Reproduction report\n\n"
-        << "One page per thesis figure, written by `skygraph-run report` from " << o.sweep_dirs.size()
-        << (o.sweep_dirs.size() == 1 ? " sweep" : " sweeps") << ".\n\n"
+        << "One page per thesis figure, written by `skygraph-run report` from "
+        << o.sweep_dirs.size() << (o.sweep_dirs.size() == 1 ? " sweep" : " sweeps") << ".\n\n"
         << "| figure | sweeps | claims | runs |\n|---|---|---|---|\n";
   for (const Page& p : pages) {
     bool page_complete = true;

@@ -1,10 +1,11 @@
 // Following a growing episodes.csv: only whole rows are read, each once; a file cut back (a
 // resumed run) is read again from its start; a bad row is named by file and line.
+#include "engine/run/episodes_csv.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "engine/run/episodes_csv.h"
 #include "tests/support/run_helpers.h"
 
 namespace skygraph {
@@ -55,8 +56,10 @@ TEST(EpisodesCsvTail, ReadsWholeRowsOnceAndStartsOverWhenTheFileIsCutBack) {
   rows.clear();
   EXPECT_EQ(tail.read(rows, restarted), "");
   ASSERT_EQ(rows.size(), 3u);
-  write(csv, "episode,return,steps,actions,sim_time,wall_time\n0,0.5,10,3,1,0.01\n"
-             "1,0.95,10,3,2,0.02\n2,0.8,10,3,3,0.03\n3,0.6,10,3,4,0.04\n4,0.6,10,3,5,0.05\n", false);
+  write(csv,
+        "episode,return,steps,actions,sim_time,wall_time\n0,0.5,10,3,1,0.01\n"
+        "1,0.95,10,3,2,0.02\n2,0.8,10,3,3,0.03\n3,0.6,10,3,4,0.04\n4,0.6,10,3,5,0.05\n",
+        false);
   rows.clear();
   EXPECT_EQ(tail.read(rows, restarted), "");
   EXPECT_TRUE(restarted);

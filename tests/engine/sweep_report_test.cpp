@@ -26,8 +26,10 @@ fs::path writeSweep(const fs::path& dir, const std::string& name, const std::str
   std::ofstream(file) << R"({"skygraph_sweep": 1, "name": ")" << name << R"(",
   "description": "step sizes of the chain walk", "figure": "9.2",
   "conditions": [
-    {"id": "alpha", "graph": ")" << kChain << R"(", "grid": {"alpha": [0.05, 0.2]}},
-    {"id": "noslip", "graph": ")" << kChain << R"(", "set": {"slip": 0}}],
+    {"id": "alpha", "graph": ")"
+                      << kChain << R"(", "grid": {"alpha": [0.05, 0.2]}},
+    {"id": "noslip", "graph": ")"
+                      << kChain << R"(", "set": {"slip": 0}}],
   "seeds": )" << seeds << R"(, "episodes": 30, "checkpoint_every": 10,
   "summary": {"windows": [[0, 9], [20, 29]]},
   "claims": [
@@ -48,7 +50,8 @@ unsigned pngWidth(const fs::path& file) {
   const std::string b = test::readText(file);
   if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return 0;
   unsigned w = 0;
-  for (int i = 16; i < 20; ++i) w = (w << 8) | static_cast<unsigned char>(b[static_cast<size_t>(i)]);
+  for (int i = 16; i < 20; ++i)
+    w = (w << 8) | static_cast<unsigned char>(b[static_cast<size_t>(i)]);
   return w;
 }
 
@@ -58,9 +61,11 @@ class Report : public ::testing::Test {
   void SetUp() override {
     static const bool made = [] {
       dir_ = test::freshDir("sweep-report");
-      for (const auto& [name, seeds] : {std::pair{"one", "[1, 2, 3]"}, std::pair{"two", "[4, 5]"}}) {
+      for (const auto& [name, seeds] :
+           {std::pair{"one", "[1, 2, 3]"}, std::pair{"two", "[4, 5]"}}) {
         const fs::path file = writeSweep(dir_, name, seeds);
-        if (runCli({"sweep", file.string(), "--out", (dir_ / name).string()}).code != 0) return false;
+        if (runCli({"sweep", file.string(), "--out", (dir_ / name).string()}).code != 0)
+          return false;
         if (runCli({"summarize", (dir_ / name).string()}).code != 1) return false;  // a claim fails
       }
       return true;
@@ -73,7 +78,8 @@ fs::path Report::dir_;
 
 TEST_F(Report, APagePerFigureWithTheSummarysNumbersAndVerdicts) {
   const fs::path out = dir_ / "report";
-  auto r = runCli({"report", (dir_ / "one").string(), (dir_ / "two").string(), "--out", out.string()});
+  auto r =
+      runCli({"report", (dir_ / "one").string(), (dir_ / "two").string(), "--out", out.string()});
 #ifdef SKYGRAPH_HAVE_PLOT
   EXPECT_EQ(r.code, 1) << r.err;  // written, and a claim does not hold
 #endif
@@ -84,7 +90,8 @@ TEST_F(Report, APagePerFigureWithTheSummarysNumbersAndVerdicts) {
       << index;
   const std::string page = test::readText(out / "figure-9.2.md");
   EXPECT_NE(page.find("# Figure 9.2\n"), std::string::npos);
-  EXPECT_NE(page.find("## Figure 9.2: one\n\nstep sizes of the chain walk"), std::string::npos) << page;
+  EXPECT_NE(page.find("## Figure 9.2: one\n\nstep sizes of the chain walk"), std::string::npos)
+      << page;
   EXPECT_NE(page.find("## Figure 9.2: two\n"), std::string::npos);
   for (const char* name : {"one", "two"}) {
     SCOPED_TRACE(name);
@@ -92,19 +99,20 @@ TEST_F(Report, APagePerFigureWithTheSummarysNumbersAndVerdicts) {
     const std::string section = page.substr(page.find(std::string("## Figure 9.2: ") + name));
     for (const Json& c : summary["claims"]) {
       const std::string verdict = c["holds"].get<bool>() ? "holds" : "does not hold";
-      EXPECT_NE(section.find("- **" + verdict + "**: " + c["text"].get<std::string>() + "\n  - Thesis: \"" +
-                             c["thesis"].get<std::string>() + "\"\n  - Measured: " +
-                             c["numbers"].get<std::string>() + "\n"),
+      EXPECT_NE(section.find("- **" + verdict + "**: " + c["text"].get<std::string>() +
+                             "\n  - Thesis: \"" + c["thesis"].get<std::string>() +
+                             "\"\n  - Measured: " + c["numbers"].get<std::string>() + "\n"),
                 std::string::npos)
           << c.dump();
     }
     EXPECT_TRUE(summary["claims"][0]["holds"].get<bool>());
     EXPECT_FALSE(summary["claims"][1]["holds"].get<bool>());
     for (const auto& [id, c] : summary["conditions"].items()) {
-      std::string row = "| " + id + " | " + (std::string(name) == "one" ? "3 of 3" : "2 of 2") + " |";
+      std::string row =
+          "| " + id + " | " + (std::string(name) == "one" ? "3 of 3" : "2 of 2") + " |";
       for (const Json& w : c["windows"])
-        row += " " + number(w["mean"].get<double>()) + " ± " + number(w["ci95"].get<double>()) + " (" +
-               std::to_string(w["seeds"].get<int>()) + ") |";
+        row += " " + number(w["mean"].get<double>()) + " ± " + number(w["ci95"].get<double>()) +
+               " (" + std::to_string(w["seeds"].get<int>()) + ") |";
       EXPECT_NE(section.find(row + "\n"), std::string::npos) << row;
     }
   }
@@ -129,7 +137,8 @@ TEST_F(Report, WithoutSkygraphPlotTheTextIsWrittenAndSaysSo) {
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 3);
   const std::string err = test::readText(alone / "err");
-  EXPECT_NE(err.find((alone / "skygraph-plot").string() + " is missing: the report is written without its figures"),
+  EXPECT_NE(err.find((alone / "skygraph-plot").string() +
+                     " is missing: the report is written without its figures"),
             std::string::npos)
       << err;
   const std::string page = test::readText(out / "figure-9.2.md");

@@ -1,6 +1,8 @@
 // skygraph-plot through its binary, without a display: the PNG's curves and bands are where the
 // sweep's numbers put them (probed against the same figure laid out here), the SVG holds them as
 // paths, and bad input is refused with exit 2.
+#include "app/plots/sweep_figure.h"
+
 #include <qcustomplot.h>
 
 #include <QFile>
@@ -11,7 +13,6 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "app/plots/sweep_figure.h"
 #include "engine/sweep/sweep_directory.h"
 #include "engine/sweep/sweep_summary.h"
 
@@ -32,7 +33,8 @@ QString quoted(const QString& s) {
 
 // skygraph-plot as a user's shell starts it, with no display and no Qt platform set.
 Result plot(const QStringList& args, const QString& tmp) {
-  QString cmd = "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM " + quoted(SKYGRAPH_PLOT_BINARY);
+  QString cmd =
+      "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM " + quoted(SKYGRAPH_PLOT_BINARY);
   for (const QString& a : args) cmd += " " + quoted(a);
   cmd += " >" + quoted(tmp + "/out") + " 2>" + quoted(tmp + "/err");
   const int status = std::system(cmd.toUtf8().constData());
@@ -112,8 +114,7 @@ class SweepFigureTest : public QObject {
         QVERIFY(QDir().mkpath(dir));
         std::ofstream csv((dir + "/episodes.csv").toStdString());
         csv << "episode,return,steps,actions,sim_time,wall_time\n";
-        for (int e = 0; e < 100; ++e)
-          csv << e << "," << returnOf(c, seed) << ",10,10,1,0.01\n";
+        for (int e = 0; e < 100; ++e) csv << e << "," << returnOf(c, seed) << ",10,10,1,0.01\n";
       }
     const QString stem = tmp_.path() + "/figure";
     const Result r = plot({sweep_, "--out", stem}, tmp_.path());
@@ -124,7 +125,8 @@ class SweepFigureTest : public QObject {
 
     // The same figure here, for where its axes put a value.
     skygraph::Sweep sweep;
-    QCOMPARE(QString::fromStdString(skygraph::readSweepDirectory(sweep_.toStdString(), sweep)), QString());
+    QCOMPARE(QString::fromStdString(skygraph::readSweepDirectory(sweep_.toStdString(), sweep)),
+             QString());
     const skygraph::SweepSummary summary = skygraph::summarizeRuns(sweep_.toStdString(), sweep);
     const SweepFigure figure(sweep, summary);
     QCOMPARE(figure.title(), QString("Figure 9.1: made-up curves"));
@@ -146,12 +148,13 @@ class SweepFigureTest : public QObject {
         const QPoint p = at(c, e, mean);
         line = anyNear(png, p.x(), p.y(), 1, color, 40);
       }
-      QVERIFY2(line, qPrintable(QString("condition %1: no line of %2 at its mean (pixel %3 at %4,%5)")
-                                    .arg(c)
-                                    .arg(color.name())
-                                    .arg(QColor(png.pixel(at(c, 33, mean))).name())
-                                    .arg(at(c, 33, mean).x())
-                                    .arg(at(c, 33, mean).y())));
+      QVERIFY2(line,
+               qPrintable(QString("condition %1: no line of %2 at its mean (pixel %3 at %4,%5)")
+                              .arg(c)
+                              .arg(color.name())
+                              .arg(QColor(png.pixel(at(c, 33, mean))).name())
+                              .arg(at(c, 33, mean).x())
+                              .arg(at(c, 33, mean).y())));
       // The band: tinted between the line and the interval's edge, above and below.
       const QColor tint = overWhite(color, figure.bandHigh(c)->brush().color().alpha());
       for (double v : {mean + half * 0.6, mean - half * 0.6}) {
@@ -178,13 +181,16 @@ class SweepFigureTest : public QObject {
     // Each curve a polyline stroked in its color, each band a path filled in it, translucent.
     for (int c = 0; c < 2; ++c) {
       const QString name = figure.curve(c)->pen().color().name();
-      QVERIFY2(text.contains(QRegularExpression("<g fill=\"none\" stroke=\"" + name + "\"[^>]*>\\s*<polyline")),
+      QVERIFY2(text.contains(QRegularExpression("<g fill=\"none\" stroke=\"" + name +
+                                                "\"[^>]*>\\s*<polyline")),
                qPrintable("no curve in " + name));
-      QVERIFY2(text.contains(QRegularExpression("<g fill=\"" + name + "\" fill-opacity=\"0.18[^>]*>\\s*<path")),
+      QVERIFY2(text.contains(QRegularExpression("<g fill=\"" + name +
+                                                "\" fill-opacity=\"0.18[^>]*>\\s*<path")),
                qPrintable("no band in " + name));
     }
     QVERIFY(text.contains("high (3 runs)") && text.contains("low (3 runs)"));
-    QVERIFY(text.contains("shaded: 95% interval of the mean (Student&apos;s t)") || text.contains("shaded: 95% interval of the mean (Student's t)"));
+    QVERIFY(text.contains("shaded: 95% interval of the mean (Student&apos;s t)") ||
+            text.contains("shaded: 95% interval of the mean (Student's t)"));
 
     // --format png writes the PNG only.
     QVERIFY(plot({sweep_, "--out", stem + "-only", "--format", "png"}, tmp_.path()).code == 0);
@@ -198,8 +204,9 @@ class SweepFigureTest : public QObject {
              qPrintable(r.err));
     r = plot({sweep_, "--out", tmp_.path() + "/no/such/folder/figure"}, tmp_.path());
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains("cannot write the figure") && r.err.contains("no/such/folder/figure.png"),
-             qPrintable(r.err));
+    QVERIFY2(
+        r.err.contains("cannot write the figure") && r.err.contains("no/such/folder/figure.png"),
+        qPrintable(r.err));
     r = plot({sweep_, "--format", "pdf"}, tmp_.path());
     QCOMPARE(r.code, 2);
     QVERIFY(r.err.contains("--format takes png, svg or png,svg"));

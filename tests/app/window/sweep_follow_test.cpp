@@ -2,6 +2,7 @@
 // while the window's learning curve grows with it, and stops following once the sweep's
 // status.json says it finished, with every episode of every run plotted.
 #include <fcntl.h>
+#include <qcustomplot.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,7 +11,6 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
-#include <qcustomplot.h>
 #include <set>
 
 #include "app/plots/learning_curve.h"
@@ -81,9 +81,11 @@ class SweepFollowTest : public QObject {
 
     // It grew while the sweep went: several counts between none and all of them.
     const long all = 3 * 1000;
-    const auto between = std::count_if(seen.begin(), seen.end(), [&](long n) { return n > 0 && n < all; });
+    const auto between =
+        std::count_if(seen.begin(), seen.end(), [&](long n) { return n > 0 && n < all; });
     QVERIFY2(between >= 3, qPrintable(QString("only %1 partial counts seen").arg(between)));
-    qInfo("%d partial counts seen while the sweep ran, over %lld ms", int(between), clock.elapsed());
+    qInfo("%d partial counts seen while the sweep ran, over %lld ms", int(between),
+          clock.elapsed());
     // And ends with every episode of every run, the condition's mean over all of them.
     QCOMPARE(plotted(), all);
     QCOMPARE(follower->episodesRead(), all);
