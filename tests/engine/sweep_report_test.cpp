@@ -182,6 +182,28 @@ TEST_F(Report, AnIncompleteSweepIsReportedAsFarAsItGoes) {
   EXPECT_NE(test::readText(out / "index.md").find("| **incomplete** |"), std::string::npos);
 }
 
+TEST_F(Report, ASweepOfNoFigureHasAPageOfItsOwn) {
+  const fs::path plain = dir_ / "plain";
+  fs::remove_all(plain);
+  fs::copy(dir_ / "one", plain, fs::copy_options::recursive);
+  Json held = Json::parse(test::readText(plain / "sweep.json"));
+  held["source"].erase("figure");
+  std::ofstream(plain / "sweep.json", std::ios::trunc) << held.dump(2);
+  const fs::path out = dir_ / "report-plain";
+  auto r = runCli({"report", plain.string(), (dir_ / "two").string(), "--out", out.string()});
+  EXPECT_NE(r.out.find("report of 2 sweeps on 2 pages"), std::string::npos) << r.out << r.err;
+  const std::string page = test::readText(out / "sweep-plain.md");
+  EXPECT_EQ(page.rfind("# one\n\n[Index](index.md)\n\nstep sizes of the chain walk", 0), 0u)
+      << page;
+  const std::string index = test::readText(out / "index.md");
+  EXPECT_NE(index.find("| [sweep-plain](sweep-plain.md) | one | 1 of 2 hold | complete |"),
+            std::string::npos)
+      << index;
+  EXPECT_NE(index.find("| [Figure 9.2](figure-9.2.md) | two | 1 of 2 hold | complete |"),
+            std::string::npos)
+      << index;
+}
+
 TEST_F(Report, ADirectoryThatIsNoSweepIsRefusedAndNothingIsWritten) {
   const fs::path out = dir_ / "report-bad";
   auto r = runCli({"report", (dir_ / "one").string(), dir_.string(), "--out", out.string()});
