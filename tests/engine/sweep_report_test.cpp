@@ -45,6 +45,7 @@ std::string number(double v) {
   return os.str();
 }
 
+#ifdef SKYGRAPH_HAVE_PLOT
 // The PNG's width from its IHDR chunk, or 0 when the file is no PNG.
 unsigned pngWidth(const fs::path& file) {
   const std::string b = test::readText(file);
@@ -54,6 +55,7 @@ unsigned pngWidth(const fs::path& file) {
     w = (w << 8) | static_cast<unsigned char>(b[static_cast<size_t>(i)]);
   return w;
 }
+#endif
 
 // Two sweeps of figure 9.2, run once for all the tests (runCli needs a test running).
 class Report : public ::testing::Test {
@@ -121,6 +123,10 @@ TEST_F(Report, APagePerFigureWithTheSummarysNumbersAndVerdicts) {
   EXPECT_NE(page.find("![Figure 9.2: two](figure-9.2-2.png)"), std::string::npos);
   EXPECT_EQ(pngWidth(out / "figure-9.2-1.png"), 1200u);
   EXPECT_EQ(pngWidth(out / "figure-9.2-2.png"), 1200u);
+#else
+  EXPECT_EQ(r.code, 3) << r.err;  // built without the app: no skygraph-plot, no figures
+  EXPECT_NE(page.find("**No figure:** skygraph-plot was not found beside skygraph-run"),
+            std::string::npos);
 #endif
 }
 
