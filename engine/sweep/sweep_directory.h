@@ -1,5 +1,7 @@
-// What the local and the MPI sweep share: taking the sweep directory, telling how far each run
-// is from its files, the arguments of a run, and the status the sweep reports.
+// A sweep's directory: what the local and the MPI sweep share (taking the directory, telling how
+// far each run is from its files, the arguments of a run, the status the sweep reports), and
+// reading it back (DIR/sweep.json holds the sweep file as it was run, so the summary, the report,
+// skygraph-plot and the app know its conditions, seeds and claims without the sweep file).
 #pragma once
 
 #include <chrono>
@@ -37,6 +39,10 @@ std::vector<std::string> newRunArguments(const Sweep& sweep, const SweepConditio
 
 // The last line of a run's stderr that is no indented detail: why it failed.
 std::string lastErrorLine(const std::string& log_text);
+
+// Reads DIR/sweep.json into `sweep`. Returns an error naming the file (and, for a file that
+// does not check, every problem as file:line:column), or empty.
+std::string readSweepDirectory(const std::filesystem::path& dir, Sweep& sweep);
 
 // DIR/status.json and the progress line, once a second or at the end.
 class SweepStatus {

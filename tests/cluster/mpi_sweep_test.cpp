@@ -109,10 +109,11 @@ pid_t rankPid(pid_t mpirun, int rank) {
 
 const std::string kChain = (test::sourceDir() / "graphs/tutorial/chain_walk.json").string();
 
-// Four chain-walk runs long enough (from half a second each) that a signal lands mid-run,
-// with a checkpoint every 2000 episodes.
+// Four chain-walk runs long enough (from two seconds each on a quiet machine: rank 0 may hold a
+// run's first checkpoint only when its worker is well on) that a signal lands mid-run, with a
+// checkpoint every 10000 episodes.
 std::string longSweep() {
-  return R"({"skygraph_sweep": 1, "name": "chain", "episodes": 40000, "checkpoint_every": 2000,
+  return R"({"skygraph_sweep": 1, "name": "chain", "episodes": 200000, "checkpoint_every": 10000,
     "seeds": [1, 2, 3, 4], "conditions": [{"id": "chain", "graph": ")" + kChain + R"("}]})";
 }
 
@@ -150,8 +151,8 @@ Progress progress(const fs::path& out) {
   Progress p;
   for (int seed = 1; seed <= 4; ++seed) {
     const long ck = newestCheckpoint(out / "chain" / ("seed-" + std::to_string(seed)));
-    if (ck == 40000) ++p.finished;
-    if (ck > 0 && ck < 40000) p.part_way = true;
+    if (ck == 200000) ++p.finished;
+    if (ck > 0 && ck < 200000) p.part_way = true;
   }
   return p;
 }
