@@ -122,28 +122,34 @@ TEST(HumanoidModel, StandingPoseStartsOnTheGround) {
   }
 }
 
+// Both steppers hold the standing pose for 5 s.
 TEST(HumanoidModel, StandingIsStableForFiveSeconds) {
-  HumanoidModel model;
-  const double z0 = model.bodyHeight();
-  double z_min = z0, z_max = z0;
-  bool touched = false;
-  for (int k = 0; k < 1000; ++k) {
-    model.step(0.005);
-    z_min = std::min(z_min, model.bodyHeight());
-    z_max = std::max(z_max, model.bodyHeight());
-    touched = touched || model.bodyContact() || model.headContact();
-    ASSERT_FALSE(model.unstable()) << "t = " << model.time();
+  for (bool quick : {false, true}) {
+    HumanoidOptions o;
+    o.quick_step = quick;
+    HumanoidModel model(o);
+    const double z0 = model.bodyHeight();
+    double z_min = z0, z_max = z0;
+    bool touched = false;
+    for (int k = 0; k < 1000; ++k) {
+      model.step(0.005);
+      z_min = std::min(z_min, model.bodyHeight());
+      z_max = std::max(z_max, model.bodyHeight());
+      touched = touched || model.bodyContact() || model.headContact();
+      ASSERT_FALSE(model.unstable()) << "t = " << model.time();
+    }
+    const Eigen::VectorXd x = model.state();
+    std::printf("%s stepper, standing 5 s: body z range [%.6f, %.6f] (start %.6f), xy drift "
+                "%.2e m, max |q| %.2e rad\n",
+                quick ? "quick" : "exact", z_min, z_max, z0, x.head<2>().norm(),
+                model.jointAngles().cwiseAbs().maxCoeff());
+    EXPECT_NEAR(model.time(), 5.0, 1e-9);
+    EXPECT_GT(z_min, z0 - 0.005) << quick;
+    EXPECT_LT(z_max, z0 + 0.001) << quick;
+    EXPECT_LT(x.head<2>().norm(), 0.005) << quick;
+    EXPECT_NEAR(x[3], 1.0, 1e-3) << quick;
+    EXPECT_FALSE(touched) << quick;
   }
-  const Eigen::VectorXd x = model.state();
-  std::printf("standing 5 s: body z range [%.6f, %.6f] (start %.6f), xy drift %.2e m, "
-              "max |q| %.2e rad\n",
-              z_min, z_max, z0, x.head<2>().norm(), model.jointAngles().cwiseAbs().maxCoeff());
-  EXPECT_NEAR(model.time(), 5.0, 1e-9);
-  EXPECT_GT(z_min, z0 - 0.005);
-  EXPECT_LT(z_max, z0 + 0.001);
-  EXPECT_LT(x.head<2>().norm(), 0.005);
-  EXPECT_NEAR(x[3], 1.0, 1e-3);
-  EXPECT_FALSE(touched);
 }
 
 TEST(HumanoidModel, LyingOnTheBackTouchesTheBody) {

@@ -124,5 +124,28 @@ TEST(HumanoidNode, LyingStartIsSkyAIsPoseOnTheGround) {
   }
 }
 
+// A stepper, contact filter or state convention that does not exist is refused at load, with
+// the node, the parameter and the choices named.
+TEST(HumanoidNode, UnknownModelChoicesAreRefusedAtLoad) {
+  NodeRegistry reg;
+  registerAllNodes(reg);
+  const char* text = R"({"skygraph": 1, "nodes": [
+      {"id": "loop", "type": "EpisodeLoop"},
+      {"id": "robot", "type": "Humanoid", "params": {"stepper": "rk4", "fall_contact": "soft"}},
+      {"id": "dof", "type": "HumanoidDoF", "params": {"state_convention": "median"}}],
+    "links": []})";
+  const LoadResult r = loadGraphText(text, "bad.json", ".", reg);
+  ASSERT_FALSE(r.ok());
+  const std::string all = formatProblems(r.problems);
+  for (const char* expected :
+       {"bad.json:3:65: node 'robot' (Humanoid): parameter 'stepper': \"rk4\" is not one of "
+        "\"exact\", \"quick\"",
+        "node 'robot' (Humanoid): parameter 'fall_contact': \"soft\" is not one of \"raw\", "
+        "\"filtered\"",
+        "node 'dof' (HumanoidDoF): parameter 'state_convention': \"median\" is not one of "
+        "\"representative\", \"mean\""})
+    EXPECT_NE(all.find(expected), std::string::npos) << all;
+}
+
 }  // namespace
 }  // namespace skygraph
