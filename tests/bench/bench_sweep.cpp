@@ -133,11 +133,12 @@ int main(int argc, char** argv) {
   const std::string crawl =
       std::string(SKYGRAPH_SOURCE_DIR) + "/graphs/humanoid/crawl/3dof_grid_dcob.json";
   const fs::path hfile = writeSweep(base / "humanoid", crawl, humanoid_runs, humanoid_episodes);
+  // The runs back to back first: what runs first pays for a cold start (files, caches).
+  const double own = backToBack(crawl, humanoid_runs, humanoid_episodes, base / "humanoid-solo", reg);
+  if (own < 0) return 1;
   const double one = sweep(hfile, base / "humanoid" / "jobs1", 1, reg);
   const double two = sweep(hfile, base / "humanoid" / "jobs2", 2, reg);
   if (one < 0 || two < 0) return 1;
-  const double own = backToBack(crawl, humanoid_runs, humanoid_episodes, base / "humanoid-solo", reg);
-  if (own < 0) return 1;
   std::printf("humanoid: %ld runs of %ld episodes of 3-DoF-Grid DCOB in %.2f s with 1 job, %.2f s "
               "with 2 (%.2fx); back to back in one process %.2f s, so the sweep adds %.1f%%\n",
               humanoid_runs, humanoid_episodes, one, two, one / two, own, 100 * (one - own) / own);
