@@ -5,9 +5,9 @@
 // about 550, too long for CI. Measured on the model as SkyAI simulated it (capsules tip to tip,
 // ODE's exact stepper, the representative joint of each coupled group) with
 //   skygraph-run run graphs/humanoid/crawl/3dof_grid_dcob_ch6.json --episodes 118 --seed 1
-// seed 1: mean return -38.99 over episodes 0-49 and 415.5 over 110-117 (with quickstep: -38.15
-// and 281.0; with quickstep and the groups' mean as the state: -40.13 and 223.2). Before the
-// capsules were shortened, quickstep and the mean gave -38.0 and 352.
+// seed 1: mean return -38.99 over episodes 0-49 and 415.5 over 110-117; with quickstep, as this
+// test runs, -38.15 and 281.0 (with quickstep and the groups' mean as the state: -40.13 and
+// 223.2). Before the capsules were shortened, quickstep and the mean gave -38.0 and 352.
 // A learner that does not learn stays near the -40 cut-off, so the bound on the late episodes
 // cannot be met by chance.
 #include <gtest/gtest.h>
@@ -28,6 +28,9 @@ TEST(HumanoidLearning, ThreeDofGridDcobLearnsToCrawlWithTheChapter6Schedule) {
   LoadResult r = loadGraphFile(test::sourceDir() / "graphs/humanoid/crawl/3dof_grid_dcob_ch6.json",
                                test::registry(), o);
   ASSERT_TRUE(r.ok()) << formatProblems(r.problems);
+  // On ODE's quick stepper: the exact one (the default) learns further but takes this test from
+  // about 130 s to 300 s, the longest path of the whole suite.
+  ASSERT_EQ(r.graph->find("robot")->param("stepper")->set(Json("quick")), std::nullopt);
   r.graph->resetAll();
   auto* loop = static_cast<EpisodeLoop*>(r.graph->find("loop"));
   double early = 0, late = 0;  // mean returns over episodes 0-49 and 110-117
@@ -39,7 +42,7 @@ TEST(HumanoidLearning, ThreeDofGridDcobLearnsToCrawlWithTheChapter6Schedule) {
   std::printf("seed 1: mean return %.3f over episodes 0-49, %.3f over 110-117\n", early, late);
   // At first nearly every episode ends at the -40 cut-off after the robot falls.
   EXPECT_LT(early, -35.0);
-  // Then it crawls for the whole 20 s (measured: 415.5 at episodes 110-117).
+  // Then it crawls for the whole 20 s (measured with quickstep: 281.0 at episodes 110-117).
   EXPECT_GT(late, 250.0);
 }
 
