@@ -19,6 +19,7 @@
 #include "engine/core/json_value.h"
 #include "engine/sweep/sweep_directory.h"
 #include "tests/support/cli.h"
+#include "tests/support/processes.h"
 
 namespace skygraph {
 namespace {
@@ -88,21 +89,11 @@ int waitExit(pid_t pid) {
 
 // The pid of MPI rank `rank` among mpirun's children (its environment names the rank).
 pid_t rankPid(pid_t mpirun, int rank) {
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string stat = readText(e.path() / "stat");
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close + 2));
-    std::string state;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid != mpirun) continue;
-    const std::string env = readText(e.path() / "environ");
+  for (pid_t child : test::childrenOf(mpirun)) {
+    const std::string env = readText(fs::path("/proc") / std::to_string(child) / "environ");
     if (env.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') !=
         std::string::npos)
-      return static_cast<pid_t>(std::stol(name));
+      return child;
   }
   return -1;
 }

@@ -16,8 +16,10 @@
 
 #include "engine/run/episodes_csv.h"
 #include "engine/sweep/slurm_time.h"
+#include "engine/sweep/sweep_directory.h"
 #include "engine/sweep/sweep_summary.h"
 #include "tests/support/cli.h"
+#include "tests/support/processes.h"
 
 namespace skygraph {
 namespace {
@@ -183,25 +185,6 @@ TEST(Sweep, InterruptedSweepStopsAtCheckpointsAndResumesToTheSameNumbers) {
   EXPECT_EQ(csvWithoutWallTime(out / "alpha-0.05" / "seed-1"), csvWithoutWallTime(solo));
 }
 
-// The processes whose parent is `pid`, from /proc.
-std::vector<pid_t> childrenOf(pid_t pid) {
-  std::vector<pid_t> kids;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    // "pid (comm) state ppid ...": the command may hold spaces, so read after its ')'.
-    const std::string stat = test::readText(e.path() / "stat");
-    const size_t close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close + 1));
-    std::string state;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == pid && state != "Z") kids.push_back(static_cast<pid_t>(std::stol(name)));
-  }
-  return kids;
-}
-
 pid_t startSweepInBackground(const fs::path& file, const fs::path& out, const char* jobs) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -213,19 +196,6 @@ pid_t startSweepInBackground(const fs::path& file, const fs::path& out, const ch
     _exit(127);
   }
   return pid;
-}
-
-// The episodes_done of a run's newest checkpoint, from the names of the checkpoint files
-// (episode-NNNNNNNN.json; not the temporary file of one being written).
-long newestCheckpoint(const fs::path& run) {
-  long best = -1;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(run / "checkpoints", ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.size() == 21 && n.rfind("episode-", 0) == 0 && n.substr(16) == ".json")
-      best = std::max(best, std::atol(n.c_str() + 8));
-  }
-  return best;
 }
 
 void waitForCheckpoint(const fs::path& run, long at_least) {
@@ -274,7 +244,7 @@ TEST(Sweep, AWorkerKilledMidRunLosesOnlyTheEpisodesSinceItsCheckpoint) {
   const fs::path run = out / "alpha-0.05" / "seed-1";
   const pid_t sweep = startSweepInBackground(file, out, "1");
   waitForCheckpoint(run, 3000);
-  const std::vector<pid_t> workers = childrenOf(sweep);
+  const std::vector<pid_t> workers = test::childrenOf(sweep);
   ASSERT_EQ(workers.size(), 1u) << "one job: one worker";
   kill(workers[0], SIGKILL);
   // Its newest checkpoint once it is dead: what the resume must start from.
@@ -303,7 +273,7 @@ TEST(Sweep, ASweepKilledOutrightTakesItsWorkersWithItAndResumesToTheSameNumbers)
   const pid_t sweep = startSweepInBackground(file, out, "2");
   waitForCheckpoint(out / "alpha-0.05" / "seed-1", 2000);
   waitForCheckpoint(out / "alpha-0.05" / "seed-2", 2000);
-  const std::vector<pid_t> workers = childrenOf(sweep);
+  const std::vector<pid_t> workers = test::childrenOf(sweep);
   ASSERT_EQ(workers.size(), 2u);
   kill(sweep, SIGKILL);
   EXPECT_EQ(exitCode(sweep), -1);
