@@ -133,22 +133,7 @@ void writeEntry(std::ostream& md, const Entry& e, bool own_heading) {
          << "  - Measured: " << v.numbers << "\n";
     md << "\n";
   }
-  md << "### Window means\n\n| condition | runs complete |";
-  for (const auto& [a, b] : s.windows) md << " episodes " << a << "-" << b << " |";
-  md << "\n|---|---|";
-  for (size_t i = 0; i < s.windows.size(); ++i) md << "---|";
-  md << "\n";
-  for (const ConditionSummary& c : sum.conditions) {
-    md << "| " << c.id << " | " << s.seeds.size() - c.seeds_incomplete.size() << " of "
-       << s.seeds.size() << " |";
-    for (const WindowMean& w : c.windows)
-      md << " "
-         << (w.stat.n ? summaryNumber(w.stat.mean) + " ± " + summaryNumber(w.stat.half) + " (" +
-                            std::to_string(w.stat.n) + ")"
-                      : std::string("-"))
-         << " |";
-    md << "\n";
-  }
+  md << "### Window means\n\n" << windowMeansTable(s, sum);
   md << "\nA window mean is the mean over seeds of each seed's mean return in the window, ± the "
         "half-width of its 95% interval (Student's t), with the number of seeds in brackets.\n\n";
   if (!sum.failures.empty()) {

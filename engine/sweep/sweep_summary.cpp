@@ -148,6 +148,27 @@ SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
   return summary;
 }
 
+std::string windowMeansTable(const Sweep& s, const SweepSummary& summary) {
+  std::ostringstream md;
+  md << "| condition | seeds complete |";
+  for (const auto& [a, b] : s.windows) md << " episodes " << a << "-" << b << " |";
+  md << "\n|---|---|";
+  for (size_t i = 0; i < s.windows.size(); ++i) md << "---|";
+  md << "\n";
+  for (const ConditionSummary& c : summary.conditions) {
+    md << "| " << c.id << " | " << s.seeds.size() - c.seeds_incomplete.size() << " of "
+       << s.seeds.size() << " |";
+    for (const WindowMean& w : c.windows)
+      md << " "
+         << (w.stat.n ? summaryNumber(w.stat.mean) + " ± " + summaryNumber(w.stat.half) + " (" +
+                            std::to_string(w.stat.n) + ")"
+                      : std::string("-"))
+         << " |";
+    md << "\n";
+  }
+  return md.str();
+}
+
 int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
   Sweep s;
   if (const std::string e = readSweepDirectory(dir, s); !e.empty()) {
@@ -164,11 +185,7 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
   md << s.description << "\n\n" << s.seeds.size() << " seeds, " << s.episodes
      << " episodes";
   if (s.filter_episodes > 0) md << "; curves low-pass filtered with a time constant of " << s.filter_episodes << " episodes";
-  md << ".\n\n| condition | seeds complete |";
-  for (const auto& [a, b] : s.windows) md << " episodes " << a << "-" << b << " |";
-  md << "\n|---|---|";
-  for (size_t i = 0; i < s.windows.size(); ++i) md << "---|";
-  md << "\n";
+  md << ".\n\n" << windowMeansTable(s, summary);
   for (const ConditionSummary& c : summary.conditions) {
     std::ostringstream csv;
     csv << "episode,mean,std,stderr,ci95_low,ci95_high,count,filtered\n";
@@ -181,21 +198,13 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
     }
     writeFileAtomically(dir / "summary" / (c.id + ".csv"), csv.str());
     Json windows = Json::array();
-    md << "| " << c.id << " | " << s.seeds.size() - c.seeds_incomplete.size() << " of "
-       << s.seeds.size() << " |";
-    for (const WindowMean& w : c.windows) {
+    for (const WindowMean& w : c.windows)
       windows.push_back({{"first", w.first}, {"last", w.last}, {"mean", w.stat.mean},
                          {"ci95", w.stat.half}, {"seeds", w.stat.n}});
-      md << " "
-         << (w.stat.n ? summaryNumber(w.stat.mean) + " ± " + summaryNumber(w.stat.half)
-                      : std::string("-"))
-         << " |";
-    }
-    md << "\n";
     conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows}};
   }
   md << "\nWindow means are the mean over seeds of each seed's mean return in the window, ± the "
-        "half-width of its 95% interval (Student's t).\n";
+        "half-width of its 95% interval (Student's t), with the number of seeds in brackets.\n";
 
   Json claims = Json::array();
   bool all_hold = true;

@@ -66,6 +66,10 @@ SweepSummary summarizeRuns(const std::filesystem::path& dir, const Sweep& sweep)
 // Four significant digits, as the summary and the report print their numbers.
 std::string summaryNumber(double v);
 
+// The Markdown table of window means, a row per condition (its complete seeds, then each window
+// as mean ± 95% half-width (seeds)), for summary.md and the report alike.
+std::string windowMeansTable(const Sweep& sweep, const SweepSummary& summary);
+
 // Reads DIR (a sweep directory) and writes DIR/summary/: <condition>.csv (episode, mean, std,
 // stderr, ci95_low, ci95_high, count, filtered), summary.json and summary.md. Returns 0, 2 when
 // DIR is no sweep directory, or 1 when a claim does not hold or runs are missing.

@@ -108,12 +108,11 @@ std::string longSweep() {
     "seeds": [1, 2, 3, 4], "conditions": [{"id": "chain", "graph": ")" + kChain + R"("}]})";
 }
 
-// The local sweep of longSweep(), once for the tests that compare with it. ctest runs each test
-// in its own process, side by side: each gets its own folder.
+// The local sweep of longSweep(), once for the tests that compare with it, in a folder of the
+// test's own.
 const fs::path& localLongSweep() {
   static const fs::path out = [] {
-    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    const fs::path dir = test::freshDir("mpi-local-long-" + name.substr(0, 20));
+    const fs::path dir = test::freshDirOfThisTest("mpi-local-long");
     const fs::path file = writeFile(dir, "chain.sweep.json", longSweep());
     auto r = runCli({"sweep", file.string(), "--jobs", "2", "--out", (dir / "out").string()});
     EXPECT_EQ(r.code, 0) << r.err;

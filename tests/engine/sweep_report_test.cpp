@@ -58,13 +58,12 @@ unsigned pngWidth(const fs::path& file) {
 #endif
 
 // Two sweeps of figure 9.2, run once for all the tests of a process (runCli needs a test
-// running). ctest runs each test in a process of its own, side by side: each gets its folder.
+// running), in a folder of the test's own.
 class Report : public ::testing::Test {
  protected:
   void SetUp() override {
     static const bool made = [] {
-      const std::string which = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-      dir_ = test::freshDir("sweep-report-" + which.substr(0, 24));
+      dir_ = test::freshDirOfThisTest("sweep-report");
       for (const auto& [name, seeds] :
            {std::pair{"one", "[1, 2, 3]"}, std::pair{"two", "[4, 5]"}}) {
         const fs::path file = writeSweep(dir_, name, seeds);

@@ -27,15 +27,20 @@ inline std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
+// A fresh folder named after `prefix` and the running test: ctest runs each test in a process
+// of its own, side by side, so a folder shared by name between tests would be raced for.
+inline std::filesystem::path freshDirOfThisTest(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = prefix + "-" + info->test_suite_name() + "-" + info->name();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
+  return freshDir(name);
+}
+
 // `env` is set for the binary only, as NAME=VALUE before a shell command.
 inline CliResult runCli(const std::vector<std::string>& args,
                         const std::vector<std::pair<std::string, std::string>>& env = {}) {
-  // ctest runs tests side by side: each gets its own folder for the output.
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string("cli-") + info->test_suite_name() + "-" + info->name();
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
-  const auto dir = freshDir(name);
+  const auto dir = freshDirOfThisTest("cli");
   std::string cmd;
   for (const auto& [var, value] : env) cmd += var + "=" + shellQuote(value) + " ";
   cmd += shellQuote(SKYGRAPH_RUN_BINARY);

@@ -221,7 +221,7 @@ TEST(HumanoidModel, FilteredContactsSeeABodyOnTheGround) {
   // No sooner than the filter's 8 ms rise (1 ms steps here); later while the first touches do
   // not hold (12 ms measured with the exact stepper, 9 with quickstep).
   EXPECT_GE(firsts[1] - firsts[0], 7);
-  EXPECT_LE(firsts[1] - firsts[0], 30);
+  EXPECT_LE(firsts[1] - firsts[0], 15);
 }
 
 // A posed reset puts every joint at its angle (read back through ODE's hinges), keeps the
