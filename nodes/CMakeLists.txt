@@ -22,3 +22,12 @@ add_library(skygraph_nodes
   action/grid_node.cpp
 )
 target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)
+
+# The spring-damper allocation is a few seconds of pure arithmetic on Eigen matrices in a release
+# build, and about a minute under AddressSanitizer: the monkey test (.ci/sanitize) would spend most
+# of its time there at every sprdmp graph it opens. Its own tests cover it; the sanitizer build
+# leaves it uninstrumented so the monkey's time goes to the app.
+if(SKYGRAPH_SANITIZE OR SKYGRAPH_FUZZ)
+  set_source_files_properties(bf/spring_damper.cpp PROPERTIES COMPILE_OPTIONS
+    "-fno-sanitize=all;-fno-sanitize-coverage=trace-pc-guard,trace-cmp,indirect-calls")
+endif()
