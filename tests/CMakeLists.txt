@@ -1,10 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test code is compiled at -O1: it is not where the time goes when the tests run (the libraries
+# they test keep the build's -O3), and a quarter of the build's time is compiling it.
+set(SKYGRAPH_TEST_OPT $<$<CONFIG:Release>:-O1>)
+
 # One test executable per folder of the source tree, as the tests mirror it.
 function(skygraph_test_suite name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${ARGN})
   add_executable(${name} ${sources})
+  target_compile_options(${name} PRIVATE ${SKYGRAPH_TEST_OPT})
   target_link_libraries(${name} PRIVATE skygraph_nodes skygraph_render GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SKYGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -49,6 +54,7 @@ if(SKYGRAPH_BUILD_APP)
   foreach(src ${app_tests})
     get_filename_component(name ${src} NAME_WE)
     add_executable(app_${name} ${src})
+    target_compile_options(app_${name} PRIVATE ${SKYGRAPH_TEST_OPT})
     target_link_libraries(app_${name} PRIVATE skygraph_app Qt6::Test)
     set_target_properties(app_${name} PROPERTIES AUTOMOC ON)
     target_compile_definitions(app_${name} PRIVATE

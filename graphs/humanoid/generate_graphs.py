@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the HumanoidML graphs of thesis section 4.5.2 (crawl/, turn/, collect/).
+"""Writes the HumanoidML graphs of thesis sections 4.5.2 (crawl/, turn/, collect/) and 6.6.2 (crawl_ch6/).
 
 The graphs share one environment (Humanoid, HumanoidDoF, HumanoidTask) and differ in the DoF
 configuration, the BF allocation and the action space, so they are generated from one table
@@ -58,8 +58,8 @@ METHODS = {
 TASK_TEXT = {
     "crawling": "crawl forward along x (eqs. 2.16-2.18: 50 dc_0x minus the step cost and 4 per "
                 "fall; the episode ends after 20 s or once the return drops below -40)",
-    "crawling_4dof": "crawl forward from lying face down (the 4-DoF variant, eqs. 4.31-4.34: "
-                     "movement along the body axis, a penalty on turning, 4 per fall)",
+    "crawling_4dof": "crawl forward (eqs. 4.31-4.34, the reward of the 4-DoF variant and of "
+                     "chapter 6: movement along the body axis, a penalty on turning, 4 per fall)",
     "turning": "turn about the z axis (eqs. 2.19-2.21: 2.5 omega_z minus the step cost, the "
                "x-y movement and 4 per body fall or 0.1 per head touch)",
 }
@@ -85,7 +85,15 @@ SCHEDULES = {
 }
 
 
-def graph(cond, method, task, schedule="ch4"):
+# Chapter 6's single-module conditions (section 6.6.2): WF-DCOB-{3,4,5,6,7} and DCOB-3, each
+# DoF configuration with its default BFs of chapter 2, and eq. 4.34's reward for every one of
+# them. The thesis gives no start pose for chapter 6; LS fusion moves a run between these
+# configurations, so they share one: chapter 2's standing start (the lying one is SkyAI's 4-DoF
+# setting of chapter 4).
+CH6 = {3: "3dof_grid", 4: "4dof_grid", 5: "5dof_dyn", 6: "6dof_sprdmp", 7: "7dof_sprdmp"}
+
+
+def graph(cond, method, task, schedule="ch4", lying=None):
     sch = SCHEDULES[schedule]
     n_d, (alloc, spec) = CONDITIONS[cond]
     over_state = alloc == "file"  # 5-DoF-Dyn's BFs live in eq. 6.20's state
@@ -102,7 +110,8 @@ def graph(cond, method, task, schedule="ch4"):
                              "save_bfs": "bfs.json"})
     else:
         bf["params"].update({"allocation": "file", "bf_file": spec})
-    lying = task == "crawling_4dof"
+    if lying is None:
+        lying = task == "crawling_4dof"
     f_abbrev = 0.5 if n_d == 4 else 1.0
     cp = {"cp": selection(n_d, 5)} if over_state else {}
     continuous = method in ("wf_dcob", "wf3", "wf5")
@@ -179,8 +188,12 @@ def graph(cond, method, task, schedule="ch4"):
     label = cond.replace("dof", "-DoF").replace("_grid", "-Grid").replace("_dyn", "-Dyn") \
                 .replace("_sprdmp", "-SprDmp")
     task_name = {"crawling": "crawling", "crawling_4dof": "crawling", "turning": "turning"}[task]
-    desc = (f"HumanoidML-{task_name} with {label} and {METHODS[method]} (thesis section 4.5.2, "
-            f"table 4.1). The 17-joint humanoid learns to {TASK_TEXT[task]}. {n_d}-DoF "
+    where = ("section 6.6.2, one of figure 6.6's single-module conditions"
+             if schedule == "ch6" and task == "crawling_4dof" else "section 4.5.2, table 4.1")
+    start = ("It starts lying face down (SkyAI's 4-DoF pose). " if lying and task == "crawling_4dof"
+             else "It starts standing. " if task == "crawling_4dof" else "")
+    desc = (f"HumanoidML-{task_name} with {label} and {METHODS[method]} (thesis {where}). "
+            f"The 17-joint humanoid learns to {TASK_TEXT[task]}. {start}{n_d}-DoF "
             f"configuration of section 2.4.2, {alloc_text}. Peng's Q(lambda), gamma = lambda = "
             f"0.9, {sch['text']}. Actions "
             "end in target joint angles for the robot's own PD servos (5 ms control cycle).")
@@ -275,6 +288,11 @@ def main():
             write(os.path.join(HERE, "crawl", f"{cond}_{m}.json"), graph(cond, m, task))
     write(os.path.join(HERE, "crawl", "3dof_grid_dcob_ch6.json"),
           graph("3dof_grid", "dcob", "crawling", "ch6"))
+    for n_d, cond in CH6.items():
+        write(os.path.join(HERE, "crawl_ch6", f"wf_dcob_{n_d}.json"),
+              graph(cond, "wf_dcob", "crawling_4dof", "ch6", lying=False))
+    write(os.path.join(HERE, "crawl_ch6", "dcob_3.json"),
+          graph("3dof_grid", "dcob", "crawling_4dof", "ch6", lying=False))
     for m in ["dcob", "wf_dcob", "grid3", "wf3", "grid5", "wf5"]:
         write(os.path.join(HERE, "turn", f"4dof_grid_{m}.json"), graph("4dof_grid", m, "turning"))
     write(os.path.join(HERE, "collect", "5dof_random.json"), collect_graph())

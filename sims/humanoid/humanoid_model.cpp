@@ -3,7 +3,10 @@
 #include <ode/ode.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <mutex>
 #include <stdexcept>
 
@@ -432,9 +435,23 @@ bool HumanoidModel::physicsDiverged() const {
   return false;
 }
 
+namespace {
+std::atomic<std::int64_t> g_stepping_ns{0};
+}  // namespace
+
+double HumanoidModel::steppingSeconds() { return 1e-9 * static_cast<double>(g_stepping_ns.load()); }
+
 void HumanoidModel::step(double dt_total) {
   body_contact_ = head_contact_ = false;
   if (diverged_ || !(dt_total > 0)) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Clocked {
+    std::chrono::steady_clock::time_point t0;
+    ~Clocked() {
+      g_stepping_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::steady_clock::now() - t0).count();
+    }
+  } clocked{t0};
   const long n = std::max(1L, std::lround(dt_total / options_.time_step));
   for (long k = 0; k < n; ++k) {
     applyJointTorques();

@@ -102,6 +102,9 @@ class HumanoidModel {
 
   // Advances by round(dt_total / time_step) physics steps; does nothing once unstable.
   void step(double dt_total);
+  // Wall seconds spent in step() by every model of this process so far, so that a benchmark can
+  // tell the engine's own cost from the physics' (bench_humanoid). Two clock reads per call.
+  static double steppingSeconds();
 
   // Root position (centre of the body link), quaternion (w, x, y, z), linear velocity, angular
   // velocity, 17 joint angles, 17 joint velocities.

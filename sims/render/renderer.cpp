@@ -15,9 +15,12 @@ namespace skygraph::render {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr int kSlices = 24;
+// Round shapes' tessellation. llvmpipe lights every vertex on the drawing thread, so vertices
+// are most of a frame: 24 x 14 took 14-18 ms a 640x480 frame, 16 x 10 takes 7-9 ms, and at
+// the robot's size in the picture the two look the same (bench_humanoid).
+constexpr int kSlices = 16;
 // Even, so capsules can split the sphere at its equator.
-constexpr int kStacks = 14;
+constexpr int kStacks = 10;
 constexpr int kGroundTexels = 256;
 constexpr float kZenith[3] = {0.40f, 0.58f, 0.84f};
 constexpr float kHorizon[3] = {0.85f, 0.89f, 0.94f};

@@ -1,9 +1,13 @@
-// Speed of the ODE humanoid: the bare model, a graph run through the engine, and rendering.
+// Speed of the ODE humanoid: the bare model, a graph run through the engine, and rendering, for
+// ODE's exact stepper (SkyAI's, the default) and for quickstep.
 //   bench_humanoid [--graph PATH] [--episodes N] [--seconds S] [--set NAME=VALUE]... [--json FILE]
-// bare_sim_per_wall: HumanoidModel stepped directly in 5 ms control steps with sinusoidal joint
-//   targets (the robot stays upright) for S simulated seconds (default 20).
-// sim_per_wall: the graph run by the real runner (logging into a temporary run directory) for N
-//   episodes (default 3); simulated seconds are the sum of episodes.csv's sim_time.
+// bare: HumanoidModel stepped directly in 5 ms control steps with sinusoidal joint targets (the
+//   robot stays upright) for S simulated seconds (default 20): simulated seconds per wall second
+//   and microseconds per 0.2 ms physics step.
+// engine: the graph run by the real runner (logging into a temporary run directory) for N
+//   episodes (default 3) with each stepper (its Humanoid nodes' "stepper" set in a copy of the
+//   graph); simulated seconds are the sum of episodes.csv's sim_time. engine / bare is the
+//   engine's cost over bare stepping, measured in processor time.
 // render_ms: mean time of one 640x480 frame of the robot (skygraph-run render's size and camera).
 #include <algorithm>
 #include <chrono>
@@ -66,9 +70,11 @@ struct BareResult {
   bool upright = false;
 };
 
+// iterations 0: the exact stepper; otherwise quickstep with that many iterations.
 BareResult benchBare(double seconds, int iterations) {
   humanoid::HumanoidOptions o;
-  o.quick_step_iterations = iterations;
+  o.quick_step = iterations > 0;
+  if (iterations > 0) o.quick_step_iterations = iterations;
   humanoid::HumanoidModel model(o);
   constexpr double kControl = 0.005;
   const long steps = std::max(1L, std::lround(seconds / kControl));
@@ -117,27 +123,50 @@ struct EngineResult {
   double wall = 0;
   double cpu = 0;
   double steps = 0;
+  double stepping = 0;  // wall seconds inside HumanoidModel::step
 };
 
-EngineResult benchEngine(const std::filesystem::path& graph, long episodes,
+// A copy of `graph` in `dir` whose Humanoid nodes step with `stepper`; empty if it cannot be read.
+std::filesystem::path withStepper(const std::filesystem::path& graph, const std::string& stepper,
+                                  const std::filesystem::path& dir) {
+  std::ifstream in(graph);
+  Json g = Json::parse(in, nullptr, false);
+  if (g.is_discarded() || !g.contains("nodes") || !g["nodes"].is_array()) return {};
+  for (Json& n : g["nodes"])
+    if (n.value("type", "") == "Humanoid") n["params"]["stepper"] = stepper;
+  std::filesystem::create_directories(dir);
+  const auto copy = dir / ("graph_" + stepper + ".json");
+  std::ofstream(copy) << g.dump(2) << "\n";
+  return copy;
+}
+
+EngineResult benchEngine(const std::filesystem::path& graph, const std::string& stepper,
+                         long episodes,
                          const std::vector<std::pair<std::string, std::string>>& sets) {
   namespace fs = std::filesystem;
   NodeRegistry registry;
   registerAllNodes(registry);
   const fs::path tmp = fs::temp_directory_path() / "skygraph-bench-humanoid";
   fs::remove_all(tmp);
+  EngineResult r;
+  const fs::path copy = withStepper(graph, stepper, tmp / "graph");
+  if (copy.empty()) {
+    std::fprintf(stderr, "%s: not a graph file\n", graph.string().c_str());
+    return r;
+  }
   RunOptions o;
-  o.graph_file = graph;
+  o.graph_file = copy;
   o.episodes = episodes;
   o.seed = 1;
-  o.out_dir = tmp;
+  o.out_dir = tmp / "run";
   o.sets = sets;
   std::ostringstream sink, err;
-  EngineResult r;
   const auto t0 = Clock::now();
   const double c0 = cpuSeconds();
+  const double s0 = humanoid::HumanoidModel::steppingSeconds();
   const int code = startRun(o, registry, sink, err);
   r.wall = secondsSince(t0);
+  r.stepping = humanoid::HumanoidModel::steppingSeconds() - s0;
   r.cpu = cpuSeconds() - c0;
   if (code != kExitOk) {
     std::fprintf(stderr, "%s: run failed (exit %d):\n%s", graph.string().c_str(), code,
@@ -145,7 +174,7 @@ EngineResult benchEngine(const std::filesystem::path& graph, long episodes,
     return r;
   }
   // episode,return,steps,actions,sim_time,wall_time
-  std::ifstream csv(tmp / "episodes.csv");
+  std::ifstream csv(tmp / "run" / "episodes.csv");
   std::string line;
   std::getline(csv, line);
   while (std::getline(csv, line)) {
@@ -201,33 +230,43 @@ int main(int argc, char** argv) {
 
   std::printf("bare HumanoidModel, %.0f simulated s of sinusoidal targets, 5 ms control steps\n",
               seconds);
-  std::printf("  %-10s %12s %16s %11s %8s\n", "iterations", "sim s/wall s", "us/physics step",
+  std::printf("  %-14s %12s %16s %11s %8s\n", "stepper", "sim s/wall s", "us/physics step",
               "sim s/cpu s", "upright");
-  BareResult bare;
-  for (int it : {20, 10, 5}) {
+  BareResult bare_exact, bare_quick;
+  for (int it : {0, 20, 10}) {
     const BareResult b = benchBare(seconds, it);
-    if (it == 20) bare = b;
-    std::printf("  %-10d %12.2f %16.2f %11.2f %8s%s\n", it, b.sim_per_wall, b.us_per_physics_step,
-                b.sim_per_cpu, b.upright ? "yes" : "NO", it == 20 ? "   (default, reported)" : "");
+    if (it == 0) bare_exact = b;
+    if (it == 20) bare_quick = b;
+    const std::string name = it == 0 ? "exact" : "quick, " + std::to_string(it) + " it";
+    std::printf("  %-14s %12.2f %16.2f %11.2f %8s%s\n", name.c_str(), b.sim_per_wall,
+                b.us_per_physics_step, b.sim_per_cpu, b.upright ? "yes" : "NO",
+                it == 0 ? "   (default)" : it == 20 ? "   (\"quick\")" : "");
   }
 
   const double render_ms = benchRender(30);
   std::printf("render 640x480 (supersample 1): %.2f ms per frame\n", render_ms);
 
   std::printf("engine: %s, %ld episodes\n", graph.c_str(), episodes);
-  const EngineResult e = benchEngine(graph, episodes, sets);
-  if (!e.ok) return 3;
-  const double sim_per_wall = e.sim_seconds / e.wall;
-  std::printf("  %.2f simulated s in %.2f wall s: %.2f sim s/wall s (%.1f us per control step); "
-              "%.2f sim s/cpu s\n",
-              e.sim_seconds, e.wall, sim_per_wall, 1e6 * e.wall / e.steps, e.sim_seconds / e.cpu);
-  std::printf("  engine / bare: %.3f (wall), %.3f (cpu)\n", sim_per_wall / bare.sim_per_wall,
-              e.sim_seconds / e.cpu / bare.sim_per_cpu);
+  Json engine = Json::object();
+  for (const auto& [stepper, bare] : {std::pair{"exact", bare_exact}, {"quick", bare_quick}}) {
+    const EngineResult e = benchEngine(graph, stepper, episodes, sets);
+    if (!e.ok) return 3;
+    const double sim_per_wall = e.sim_seconds / e.wall;
+    // What the run spent outside the model's stepping (graph, learner, logging), over the
+    // stepping itself: the same motions, so the figure does not depend on what was learned.
+    const double overhead = (e.wall - e.stepping) / e.stepping;
+    std::printf("  %-6s %.2f simulated s in %.2f wall s: %.2f sim s/wall s (%.1f us per control "
+                "step); %.2f sim s/cpu s; engine over bare stepping: %.1f%% (%.2f s of %.2f)\n",
+                stepper, e.sim_seconds, e.wall, sim_per_wall, 1e6 * e.wall / e.steps,
+                e.sim_seconds / e.cpu, 100 * overhead, e.wall - e.stepping, e.wall);
+    engine[stepper] = {{"sim_per_wall", sim_per_wall},
+                       {"bare_sim_per_wall", bare.sim_per_wall},
+                       {"us_per_physics_step", bare.us_per_physics_step},
+                       {"engine_overhead", overhead}};
+  }
 
   if (!json_file.empty()) {
-    const Json out = {{"sim_per_wall", sim_per_wall},
-                      {"bare_sim_per_wall", bare.sim_per_wall},
-                      {"render_ms", render_ms}};
+    const Json out = {{"engine", engine}, {"render_ms", render_ms}};
     std::ofstream file(json_file);
     file << out.dump(2) << "\n";
     if (!file) {
