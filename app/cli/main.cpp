@@ -39,13 +39,16 @@ const char* kUsage =
     "  skygraph-run resume DIR [--episodes N]\n"
     "      Continues the run in DIR from its last checkpoint, up to N episodes in all.\n"
     "  skygraph-run render GRAPH [--episodes N] [--draw K,L,...] [--fps F] [--frames DIR]\n"
-    "                            [--sheet-from T] [--seed S] [--set NAME=VALUE ...]\n"
+    "                            [--sheet-from T] [--sheet-frames K] [--seed S]\n"
+    "                            [--set NAME=VALUE ...]\n"
     "      Runs N episodes (default 1) and draws the last one as PNG frames, F per simulated\n"
     "      second (default 10), plus a contact sheet DIR/sheet.png (default DIR: frames).\n"
     "      --draw draws the listed episodes instead (several: DIR/episode-K/); a seed's\n"
     "      episodes are those of 'run' with the same seed, so a good one from episodes.csv\n"
-    "      can be drawn again. --sheet-from T: the sheet shows 8 consecutive frames from\n"
-    "      T seconds on instead of frames spread over the episode.\n"
+    "      can be drawn again. --sheet-from T: the sheet shows consecutive frames from\n"
+    "      T seconds on instead of frames spread over the episode; --sheet-frames K: K\n"
+    "      frames on the sheet (default 8, at most 30; figure 6.5: --fps 3 --sheet-from 0\n"
+    "      --sheet-frames 15).\n"
     "  skygraph-run sweep FILE [--jobs N] [--out DIR] [--slurm-script | --task K]\n"
     "                          [--runs-per-task G]\n"
     "  mpirun -n K skygraph-run sweep FILE --mpi [--shared-fs] [--out DIR]\n"
@@ -136,6 +139,7 @@ struct Args {
   std::string frames = "frames";
   std::vector<long> draw;
   double sheet_from = -1;
+  int sheet_frames = 8;
   int jobs = 0;
   long task = -1;
   long runs_per_task = 0;
@@ -239,6 +243,10 @@ std::string parseArgs(const std::vector<std::string>& a, const std::vector<std::
       if (value.empty() || *end != '\0' || !(t >= 0) || !std::isfinite(t))
         return "--sheet-from needs a time in seconds >= 0, not '" + escapeControl(value) + "'";
       r.sheet_from = t;
+    } else if (name == "--sheet-frames") {
+      if (!parseLong(value, 1, n) || n > 30)
+        return "--sheet-frames needs a number of frames from 1 to 30, not '" + escapeControl(value) + "'";
+      r.sheet_frames = static_cast<int>(n);
     } else if (name == "--frames") {
       if (value.empty()) return "--frames needs a directory";
       r.frames = value;
@@ -359,7 +367,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "render") {
     const std::vector<std::string> options = {"--episodes", "--draw", "--fps", "--frames",
-                                              "--sheet-from", "--seed", "--set"};
+                                              "--sheet-from", "--sheet-frames", "--seed", "--set"};
     if (auto e = parseArgs(rest, options, args); !e.empty())
       return usage(e);
     if (args.positional.size() != 1) return usage("render needs exactly one GRAPH file");
@@ -371,6 +379,7 @@ int main(int argc, char** argv) {
         args.draw.empty() ? 1 : *std::max_element(args.draw.begin(), args.draw.end()) + 1);
     o.fps = args.fps;
     o.sheet_from = args.sheet_from;
+    o.sheet_frames = args.sheet_frames;
     o.frames_dir = args.frames;
     o.seed = args.seed.value_or(1);
     o.sets = args.sets;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -83,6 +84,29 @@ SeedStat windowStat(const std::vector<std::vector<double>>& seeds, long first, l
   return seedStat(means);
 }
 
+// Counts the warnings a run's events.jsonl holds into `cs`.
+void countWarnings(const fs::path& run, std::uint64_t seed, ConditionSummary& cs) {
+  std::ifstream events(run / "events.jsonl");
+  std::string line;
+  std::size_t here = 0;
+  while (std::getline(events, line)) {
+    if (line.find("\"warning\"") == std::string::npos) continue;  // most lines: no parse
+    const Json e = Json::parse(line, nullptr, false);
+    if (!e.is_object() || e.value("type", std::string()) != "warning") continue;
+    if (cs.first_warning.empty()) {
+      cs.first_warning = "seed " + std::to_string(seed);
+      if (e.contains("episode") && e["episode"].is_number_integer())
+        cs.first_warning += ", episode " + std::to_string(e["episode"].get<long>());
+      if (e.contains("module") && e["module"].is_string())
+        cs.first_warning += ", " + e["module"].get<std::string>();
+      cs.first_warning += ": " + e.value("message", std::string());
+    }
+    ++here;
+  }
+  cs.warnings += here;
+  cs.runs_warned += here > 0;
+}
+
 std::string described(const std::string& condition, const SeedStat& s) {
   return condition + " " + summaryNumber(s.mean) + " ± " + summaryNumber(s.half) + " (" +
          std::to_string(s.n) + " seeds)";
@@ -99,6 +123,7 @@ SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
     auto& seeds = by_condition[c.id];
     for (std::uint64_t seed : s.seeds) {
       std::vector<double> r = episodeReturns(runPath(dir, c, seed));
+      countWarnings(runPath(dir, c, seed), seed, cs);
       if (static_cast<long>(r.size()) < s.episodes) cs.seeds_incomplete.push_back(seed);
       if (static_cast<long>(r.size()) > s.episodes) r.resize(static_cast<size_t>(s.episodes));
       if (!r.empty()) seeds.push_back(std::move(r));
@@ -201,10 +226,20 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
     for (const WindowMean& w : c.windows)
       windows.push_back({{"first", w.first}, {"last", w.last}, {"mean", w.stat.mean},
                          {"ci95", w.stat.half}, {"seeds", w.stat.n}});
-    conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows}};
+    conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows},
+                        {"warnings", c.warnings}, {"runs_warned", c.runs_warned}};
   }
   md << "\nWindow means are the mean over seeds of each seed's mean return in the window, ± the "
         "half-width of its 95% interval (Student's t), with the number of seeds in brackets.\n";
+  md << "\n## Warnings\n\n";
+  for (const ConditionSummary& c : summary.conditions) {
+    md << "- " << c.id << ": ";
+    if (c.warnings == 0)
+      md << "none\n";
+    else
+      md << c.warnings << " in " << c.runs_warned << " of " << c.runs_begun << " runs; first: "
+         << c.first_warning << "\n";
+  }
 
   Json claims = Json::array();
   bool all_hold = true;

@@ -43,6 +43,11 @@ struct ConditionSummary {
   std::vector<WindowMean> windows;
   std::vector<std::uint64_t> seeds_incomplete;  // with fewer rows than the sweep's episodes
   std::size_t runs_begun = 0;                   // runs with at least one episode
+  // The modules' warnings in the runs' events.jsonl (an unstable simulation, a BF allocation
+  // that did not settle, ...): how many, in how many runs, and the first one.
+  std::size_t warnings = 0;
+  std::size_t runs_warned = 0;
+  std::string first_warning;  // "seed 3, episode 12, robot: the simulation became unstable ..."
 };
 
 struct ClaimVerdict {

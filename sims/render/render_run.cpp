@@ -1,5 +1,6 @@
 #include "sims/render/render_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <set>
@@ -48,7 +49,8 @@ std::string writeEpisode(const std::vector<Image>& frames, const std::vector<dou
     labels.push_back(label.str());
   }
   if (picked.empty()) return {};
-  return writePng(contactSheet(picked, labels, static_cast<int>(picked.size())),
+  // One row of up to 8 frames, as the thesis's sheets; more wrap onto further rows.
+  return writePng(contactSheet(picked, labels, static_cast<int>(std::min<size_t>(picked.size(), 8))),
                   (dir / "sheet.png").string());
 }
 

@@ -410,6 +410,34 @@ TEST(Sweep, SummaryNumbersAreThoseOfTheRunsFiles) {
   EXPECT_EQ(runCli({"summarize", dir.string()}).code, 2);  // no sweep there
 }
 
+// An unstable simulation ends a humanoid episode with a module warning in events.jsonl (the
+// thesis has no penalty for it); the summary says how often that happened.
+TEST(Sweep, TheSummaryCountsTheRunsWarnings) {
+  const fs::path dir = test::freshDir("sweep-warnings");
+  const fs::path file = writeFile(dir, "chain.sweep.json", chainSweep(30));
+  const fs::path out = dir / "out";
+  ASSERT_EQ(runCli({"sweep", file.string(), "--out", out.string()}).code, 0);
+  // Two warnings in seed 2 of noslip, written as the graph writes a module's warning.
+  {
+    std::ofstream events(out / "noslip" / "seed-2" / "events.jsonl", std::ios::app);
+    for (int episode : {3, 4})
+      events << Json({{"type", "warning"}, {"module", "robot"}, {"episode", episode}, {"step", 7},
+                      {"message", "the simulation became unstable at t = 1.5 s"}}).dump()
+             << "\n";
+  }
+  ASSERT_EQ(runCli({"summarize", out.string()}).code, 0);
+  const Json summary = Json::parse(test::readText(out / "summary" / "summary.json"));
+  EXPECT_EQ(summary["conditions"]["noslip"]["warnings"], 2);
+  EXPECT_EQ(summary["conditions"]["noslip"]["runs_warned"], 1);
+  EXPECT_EQ(summary["conditions"]["alpha-0.2"]["warnings"], 0);
+  const std::string md = test::readText(out / "summary" / "summary.md");
+  EXPECT_NE(md.find("- noslip: 2 in 1 of 3 runs; first: seed 2, episode 3, robot: the simulation "
+                    "became unstable at t = 1.5 s"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- alpha-0.2: none"), std::string::npos) << md;
+}
+
 // The runs each array task leaves in `out`, in the sweep's order (conditions, then seeds).
 std::vector<std::string> runsIn(const fs::path& out) {
   std::vector<std::string> found;
