@@ -57,6 +57,11 @@ class PortBase {
   TypeId type() const { return spec_.type; }
   const std::vector<PortBase*>& peers() const { return peers_; }
   std::string label() const;  // "node.port"
+  // What an out-port's values are, for a file made from them to record and a later reader to
+  // check (a BF file's "state": "HumanoidDoF joint angles, 3-DoF, state_convention ..."). Set
+  // by the owner when its parameters fix it; empty: not said.
+  const std::string& meaning() const { return meaning_; }
+  void setMeaning(std::string m) { meaning_ = std::move(m); }
 
   // Only Graph links ports, after checkLink() accepted the pair.
   static void link(PortBase& from, PortBase& to);
@@ -70,6 +75,7 @@ class PortBase {
  private:
   PortSpec spec_;
   std::vector<PortBase*> peers_;
+  std::string meaning_;
 };
 
 [[noreturn]] void throwUnlinkedInPort(const PortBase& port);
@@ -110,6 +116,8 @@ class InPort final : public PortBase {
                  opt.required) {}
 
   bool linked() const { return source_ != nullptr; }
+  // The linked out-port's meaning(); empty when unlinked or not said.
+  std::string sourceMeaning() const { return source_ ? source_->meaning() : std::string(); }
   const T& get() const {
     if (direct_) return *direct_;
     if (!source_) throwUnlinkedInPort(*this);

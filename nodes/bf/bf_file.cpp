@@ -6,7 +6,8 @@
 
 namespace skygraph::bf {
 
-bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, std::string& error) {
+bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, std::string& error,
+                std::string* state) {
   const std::string name = "BF file '" + path.string() + "'";
   std::string text;
   // The limit of graph files: a BF file is an input of the graph like a library.
@@ -27,6 +28,10 @@ bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, s
   int dim = 0;
   if (fromJson(j.at("dimension"), dim) || dim < 1) {
     error = name + ": \"dimension\" must be a whole number >= 1";
+    return false;
+  }
+  if (j.contains("state") && !j.at("state").is_string()) {
+    error = name + ": \"state\" must be a text";
     return false;
   }
   std::vector<Gaussian> out;
@@ -63,22 +68,25 @@ bool readBfFile(const std::filesystem::path& path, std::vector<Gaussian>& bfs, s
     return false;
   }
   bfs = std::move(out);
+  if (state) *state = j.value("state", std::string());
   return true;
 }
 
-std::string bfFileText(const std::vector<Gaussian>& bfs, const std::string& allocation) {
+std::string bfFileText(const std::vector<Gaussian>& bfs, const std::string& allocation,
+                       const std::string& state) {
   Json list = Json::array();
   for (const Gaussian& g : bfs) list.push_back({{"mu", toJson(g.mu)}, {"sigma", toJson(g.sigma)}});
-  const Json j = {{"skygraph_bfs", 1},
-                  {"dimension", bfs.empty() ? 0 : bfs.front().mu.size()},
-                  {"allocation", allocation},
-                  {"bfs", std::move(list)}};
+  Json j = {{"skygraph_bfs", 1},
+            {"dimension", bfs.empty() ? 0 : bfs.front().mu.size()},
+            {"allocation", allocation},
+            {"bfs", std::move(list)}};
+  if (!state.empty()) j["state"] = state;
   return j.dump(1) + "\n";
 }
 
 std::string writeBfFile(const std::filesystem::path& path, const std::vector<Gaussian>& bfs,
-                        const std::string& allocation) {
-  return writeFileAtomically(path, bfFileText(bfs, allocation));
+                        const std::string& allocation, const std::string& state) {
+  return writeFileAtomically(path, bfFileText(bfs, allocation, state));
 }
 
 }  // namespace skygraph::bf

@@ -68,7 +68,7 @@ void DynamicsAllocationNode::fit() {
   }
   std::string why = "no run directory";
   const auto path =
-      graph() ? graph()->writeOutput(save_bfs(), bf::bfFileText(model.bfs, "dynamics"), why)
+      graph() ? graph()->writeOutput(save_bfs(), bf::bfFileText(model.bfs, "dynamics", state.sourceMeaning()), why)
               : std::nullopt;
   if (!path) fail("parameter 'save_bfs': " + why);
   const double ll = model.log_likelihood.empty() ? 0.0 : model.log_likelihood.back();

@@ -25,7 +25,8 @@ std::vector<ConfigProblem> NGnetNode::configure() {
   if (allocation() == "file") {
     if (bf_file().empty()) return {{"bf_file", "allocation \"file\" needs the BF file's name"}};
     std::string error;
-    if (!bf::readBfFile(inputPath(bf_file()), from_file_, error)) return {{"bf_file", error}};
+    if (!bf::readBfFile(inputPath(bf_file()), from_file_, error, &from_file_state_))
+      return {{"bf_file", error}};
     size_ = static_cast<int>(from_file_.size());
     return {};
   }
@@ -108,10 +109,15 @@ void NGnetNode::reset() {
     fail(source + " dimension " + std::to_string(net_->dimension()) + ", but `state` has " +
          std::to_string(state.get().size()) + " values");
   }
+  // Nor BFs of another state of the same size (another DoF configuration, state convention).
+  const std::string here = state.sourceMeaning();
+  if (allocation() == "file" && !from_file_state_.empty() && !here.empty() && from_file_state_ != here)
+    fail("parameter 'bf_file': the BFs of '" + bf_file() + "' were allocated over \"" +
+         from_file_state_ + "\", but `state` is \"" + here + "\"");
   if (!save_bfs().empty()) {
     std::string why = "no run directory";
     if (!graph() ||
-        !graph()->writeOutput(save_bfs(), bf::bfFileText(net_->bfs(), allocation()), why))
+        !graph()->writeOutput(save_bfs(), bf::bfFileText(net_->bfs(), allocation(), here), why))
       warn("parameter 'save_bfs': the BFs are not saved: " + why);
   }
 }

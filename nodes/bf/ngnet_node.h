@@ -79,6 +79,7 @@ class NGnetNode final : public Module {
   std::vector<bf::Gaussian> allocate();
 
   std::vector<bf::Gaussian> from_file_;  // allocation "file": read once, in configure()
+  std::string from_file_state_;          // its "state": what the BFs were allocated over
   std::unique_ptr<bf::NGnet> net_;
   int size_ = 0;
   // phi is recomputed only when the state changed since the last pull.

@@ -27,6 +27,14 @@ std::vector<ConfigProblem> HumanoidDoFNode::configure() {
                               : humanoid::StateConvention::mean;
   C_X_ = humanoid::stateReduction(C_U_, convention);
   C_q_ = humanoid::jointReduction(C_U_, convention);
+  // Recorded by the BF files made over these outputs, so a file for another configuration or
+  // convention is refused (NGnet's bf_file).
+  const std::string config = coupling().size() > 0 ? "a coupling matrix of " + std::to_string(n_d_) + " groups"
+                                                    : std::to_string(dof()) + "-DoF";
+  const std::string how = config + ", state_convention " + state_convention();
+  state.setMeaning("HumanoidDoF state (eq. 6.20), " + how);
+  joint_angles.setMeaning("HumanoidDoF joint angles, " + how);
+  joint_velocities.setMeaning("HumanoidDoF joint velocities, " + how);
   x_ = Eigen::VectorXd::Zero(C_X_.rows());
   q_ = dq_ = Eigen::VectorXd::Zero(n_d_);
   u_w_ = Eigen::VectorXd::Zero(humanoid::kJointCount);

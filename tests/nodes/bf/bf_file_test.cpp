@@ -68,13 +68,19 @@ std::string graphWithBfFile(const std::string& file) {
   return g.dump(1);
 }
 
-TEST(BfFile, SpringDamperRunSavesBfsThatALaterRunReads) {
-  const fs::path dir = test::freshDir("bf-file-sprdmp");
+// One episode of 50 ms of `graph`, into the run directory `out`.
+RunOptions shortRun(const fs::path& graph, const fs::path& out) {
   RunOptions o;
-  o.graph_file = test::sourceDir() / "graphs/humanoid/crawl/5dof_sprdmp_dcob.json";
+  o.graph_file = graph;
   o.episodes = 1;
   o.sets = {{"max_time", "0.05"}};
-  o.out_dir = dir / "run";
+  o.out_dir = out;
+  return o;
+}
+
+TEST(BfFile, SpringDamperRunSavesBfsThatALaterRunReads) {
+  const fs::path dir = test::freshDir("bf-file-sprdmp");
+  RunOptions o = shortRun(test::sourceDir() / "graphs/humanoid/crawl/5dof_sprdmp_dcob.json", dir / "run");
   auto r = test::runGraph(o);
   ASSERT_EQ(r.code, kExitOk) << r.err;
   std::vector<bf::Gaussian> bfs;
@@ -94,6 +100,58 @@ TEST(BfFile, SpringDamperRunSavesBfsThatALaterRunReads) {
                        "`state` has 3 values"),
             std::string::npos)
       << r.err;
+}
+
+// The 3-DoF crawling graph with its DoF node's state convention and its BF node's parameters.
+std::string graphWith(const std::string& convention, const Json& bf_params) {
+  Json g = Json::parse(test::readText(test::sourceDir() / "graphs/humanoid/crawl/3dof_grid_dcob.json"));
+  for (Json& n : g["nodes"]) {
+    if (n["id"] == "dof") n["params"]["state_convention"] = convention;
+    if (n["id"] == "bf") n["params"].update(bf_params);
+  }
+  return g.dump(1);
+}
+
+// The file records the state its BFs were allocated over; one of the same size but another
+// state convention is refused before the first episode, and read where the convention agrees.
+TEST(BfFile, ABfFileRecordsItsStateAndOneForAnotherConventionIsRefused) {
+  const fs::path dir = test::freshDir("bf-file-convention");
+  writeText(dir / "save.json", graphWith("mean", {{"save_bfs", "bfs.json"}}));
+  RunOptions o = shortRun(dir / "save.json", dir / "save-run");
+  auto r = test::runGraph(o);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  std::vector<bf::Gaussian> bfs;
+  std::string error, state;
+  ASSERT_TRUE(bf::readBfFile(dir / "save-run" / "bfs.json", bfs, error, &state)) << error;
+  EXPECT_EQ(state, "HumanoidDoF joint angles, 3-DoF, state_convention mean");
+  EXPECT_EQ(bfs.size(), 125u);
+  fs::copy_file(dir / "save-run" / "bfs.json", dir / "bfs_mean.json");
+
+  writeText(dir / "other.json", graphWith("representative", {{"allocation", "file"}, {"bf_file", "bfs_mean.json"}}));
+  o.graph_file = dir / "other.json";
+  o.out_dir = dir / "other-run";
+  r = test::runGraph(o);
+  EXPECT_EQ(r.code, kExitBadInput) << r.err;
+  EXPECT_NE(r.err.find("module 'bf': parameter 'bf_file': the BFs of 'bfs_mean.json' were "
+                       "allocated over \"HumanoidDoF joint angles, 3-DoF, state_convention mean\", "
+                       "but `state` is \"HumanoidDoF joint angles, 3-DoF, state_convention "
+                       "representative\""),
+            std::string::npos)
+      << r.err;
+  // Refused before the first episode: the run directory holds no episode.
+  EXPECT_EQ(test::readText(dir / "other-run" / "episodes.csv").find('\n') + 1,
+            test::readText(dir / "other-run" / "episodes.csv").size());
+
+  writeText(dir / "same.json", graphWith("mean", {{"allocation", "file"}, {"bf_file", "bfs_mean.json"}}));
+  o.graph_file = dir / "same.json";
+  o.out_dir = dir / "same-run";
+  r = test::runGraph(o);
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  // A "state" that is not a text is a bad file.
+  writeText(dir / "bad_state.json", R"({"skygraph_bfs": 1, "dimension": 1, "state": 3, "bfs": [
+      {"mu": [0], "sigma": [[1]]}]})");
+  EXPECT_FALSE(bf::readBfFile(dir / "bad_state.json", bfs, error));
+  EXPECT_NE(error.find("bad_state.json': \"state\" must be a text"), std::string::npos) << error;
 }
 
 TEST(BfFile, MissingBfFileIsALoadError) {
