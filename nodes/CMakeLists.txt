@@ -28,6 +28,9 @@ target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)
 # of its time there at every sprdmp graph it opens. Its own tests cover it; the sanitizer build
 # leaves it uninstrumented so the monkey's time goes to the app.
 if(SKYGRAPH_SANITIZE OR SKYGRAPH_FUZZ)
-  set_source_files_properties(bf/spring_damper.cpp PROPERTIES COMPILE_OPTIONS
-    "-fno-sanitize=all;-fno-sanitize-coverage=trace-pc-guard,trace-cmp,indirect-calls")
+  set(uninstrumented -fno-sanitize=all)
+  if(SKYGRAPH_FUZZ)  # clang only: libFuzzer's coverage
+    list(APPEND uninstrumented -fno-sanitize-coverage=trace-pc-guard,trace-cmp,indirect-calls)
+  endif()
+  set_source_files_properties(bf/spring_damper.cpp PROPERTIES COMPILE_OPTIONS "${uninstrumented}")
 endif()
