@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "engine/run/atomic_file.h"
+#include "engine/run/scoped_signals.h"
 #include "engine/run/checkpoint.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/run_transfer.h"
@@ -336,11 +337,7 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
       << "\n";
 
   g_stop.store(0);
-  struct sigaction sa {}, old_int {}, old_term {};
-  sa.sa_handler = onStop;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  ScopedSignals stop_signals(onStop, {SIGINT, SIGTERM});
 
   Json failures = Json::array();
   size_t busy = 0;
@@ -466,8 +463,7 @@ int schedule(int size, const fs::path& file, const NodeRegistry& registry, const
     else
       fail(run, from.name(m.source), "exit " + std::to_string(code) + ": " + lastErrorLine(log));
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  stop_signals.reset();
   const bool stopped = g_stop.load() > 0;
   // Workers that had no run yet still send kReady; it is taken before they are told to stop.
   for (size_t r = 1; !stopped && r < ranks.size(); ++r)

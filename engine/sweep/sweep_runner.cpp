@@ -23,6 +23,7 @@
 
 #include "engine/file/input_file.h"
 #include "engine/run/atomic_file.h"
+#include "engine/run/scoped_signals.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/slurm_time.h"
 #include "engine/sweep/sweep_directory.h"
@@ -177,15 +178,9 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
         << " of 0-" << runs - 1 << "\n";
 
   g_stop.store(0);
-  struct sigaction sa {}, old_int {}, old_term {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  ScopedSignals stop_signals(onSignal, {SIGINT, SIGTERM});
   // A worker that died is found by its pipe's end, not by a write that kills the sweep.
-  struct sigaction ignore {}, old_pipe {};
-  ignore.sa_handler = SIG_IGN;
-  sigaction(SIGPIPE, &ignore, &old_pipe);
+  ScopedSignals no_sigpipe(SIG_IGN, {SIGPIPE});
 
   std::vector<Run> running;
   Json failures = Json::array();
@@ -278,9 +273,8 @@ int runSweep(const fs::path& file, const Sweep& s, const SweepOptions& o, std::o
     }
   }
   for (SweepWorker& w : workers) w.stop();
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  sigaction(SIGPIPE, &old_pipe, nullptr);
+  stop_signals.reset();
+  no_sigpipe.reset();
   report(true);
   if (o.task < 0) writeFileAtomically(dir / "failures.json", failures.dump(2) + "\n");
   if (g_stop.load() > 0) {
