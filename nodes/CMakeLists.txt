@@ -13,6 +13,13 @@ add_library(skygraph_nodes
   fa/fa_nodes.cpp
   rl/peng_q_lambda.cpp
   rl/q_lambda_node.cpp
+  rl/mg_sweeping.cpp
+  rl/dyna_mg_node.cpp
+  model/feature_dynamics.cpp
+  model/reward_model.cpp
+  model/model_files.cpp
+  model/model_nodes.cpp
+  model/line1d_test_node.cpp
   action/bftrans.cpp
   action/dcob.cpp
   action/radial_actions.cpp

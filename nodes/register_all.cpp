@@ -7,6 +7,9 @@
 #include "nodes/bf/dynamics_allocation_node.h"
 #include "nodes/bf/ngnet_node.h"
 #include "nodes/fa/fa_nodes.h"
+#include "nodes/model/line1d_test_node.h"
+#include "nodes/model/model_nodes.h"
+#include "nodes/rl/dyna_mg_node.h"
 #include "nodes/rl/q_lambda_node.h"
 #include "nodes/rl/tabular_q.h"
 #include "nodes/util/counter.h"
@@ -38,6 +41,11 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<LinearQNode>();
   r.add<WireFittingNode>();
   r.add<QLambdaNode>();
+  r.add<DynaMGNode>();
+  r.add<SimpleDynamicsNode>();
+  r.add<MixFSDynamicsNode>();
+  r.add<RewardModelNode>();
+  r.add<Line1DModelTest>();
   r.add<DCOBNode>();
   r.add<WFDCOBNode>();
   r.add<RadialActionsNode>();

@@ -59,20 +59,21 @@ void QLambdaNode::choose() {
   if (q_->actionDimension() > 0) continuous_action.emit(current_.u);
 }
 
-void QLambdaNode::learn(Taken& a, const Eigen::VectorXd* phi_next) {
+void QLambdaNode::learn(Taken& a, const Eigen::VectorXd& phi_next, bool terminal) {
   if (!a.active) return;
-  learner_->update(a.phi, ref(a), a.reward, phi_next, alpha_);
+  learner_->update(a.phi, ref(a), a.reward, terminal ? nullptr : &phi_next, alpha_);
   td_error_ = learner_->tdError();
   // A NaN anywhere in theta shows in the next TD error; stop before it reaches the logs.
   if (!std::isfinite(td_error_))
     fail("Q diverged: the TD error is " + formatNumber(td_error_) + " in episode " +
          std::to_string(episodes_));
   a.active = false;
+  transition.emit({nullptr, &a.phi, a.choice, a.reward, nullptr, &phi_next, terminal, td_error_});
 }
 
 void QLambdaNode::onActionEnd() {
   if (value_timing() == "now") {
-    learn(current_, &features.get());
+    learn(current_, features.get(), false);
     choose();
     return;
   }
@@ -80,12 +81,12 @@ void QLambdaNode::onActionEnd() {
   // choice are one update old when the update uses them.
   std::swap(previous_, current_);
   choose();
-  learn(previous_, &features.get());
+  learn(previous_, features.get(), false);
 }
 
 void QLambdaNode::onEpisodeEnd(const EpisodeResult& result) {
   const bool terminal = !isTruncation(result.end_reason) && terminal_value() == "zero";
-  learn(current_, terminal ? nullptr : &features.get());
+  learn(current_, features.get(), terminal);
   ++episodes_;
 }
 

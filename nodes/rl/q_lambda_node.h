@@ -5,6 +5,7 @@
 #include "engine/core/module.h"
 #include "engine/core/registry.h"
 #include "nodes/fa/fa_nodes.h"
+#include "nodes/model/transition.h"
 #include "nodes/rl/peng_q_lambda.h"
 
 namespace skygraph {
@@ -63,6 +64,9 @@ class QLambdaNode final : public Module {
   Signal<ActionIndex> action{this, "action", "The chosen action (or control wire) index."};
   Signal<Eigen::VectorXd> continuous_action{this, "continuous_action",
                                             "The chosen wire's U_i (wire-fitting only)."};
+  Signal<model::Transition> transition{this, "transition",
+                                       "After each update: phi(x_n), u_n, R_n, phi(x_{n+1}) and "
+                                       "the TD error, for a planner (DynaMG) or a model."};
   OutPort<double> alpha{this, "alpha", &alpha_, "The step size of this episode."};
   OutPort<double> tau{this, "tau", &tau_, "The temperature of this episode."};
   OutPort<double> td_error{this, "td_error", &td_error_, "e' of eq. 2.1b at the last update."};
@@ -85,7 +89,7 @@ class QLambdaNode final : public Module {
   void onReward(const double& r) { current_.reward += r; }
   void onActionEnd();
   void onEpisodeEnd(const EpisodeResult& result);
-  void learn(Taken& a, const Eigen::VectorXd* phi_next);
+  void learn(Taken& a, const Eigen::VectorXd& phi_next, bool terminal);
   void choose();
   fa::ActionRef ref(const Taken& a) const;
 

@@ -12,6 +12,7 @@ maze2d::Layout Maze2D::chosenLayout() const {
       l.walls.push_back({Eigen::Vector2d(walls()(i, 0), walls()(i, 1)),
                          Eigen::Vector2d(walls()(i, 2), walls()(i, 3))});
   }
+  if (open_plane()) l.walls.clear();
   if (start().size() == 2) l.start = start();
   if (goal().size() == 2) l.goal = goal();
   l.goal_radius = goal_radius();

@@ -36,6 +36,8 @@ class Maze2D final : public Module {
                          "100 s).",
                          {.min = 0.01, .unit = "s"}};
   Param<bool> windless{this, "windless", false, "No wind (the variant of chapter 5)."};
+  Param<bool> open_plane{this, "open_plane", false,
+                         "No walls at all: the plane a reused model learns on (section 5.4.1)."};
 
   Slot<EpisodeInfo> episode_start{this, "episode_start", handler<&Maze2D::onEpisodeStart>,
                                   "Puts the robot at the start."};
