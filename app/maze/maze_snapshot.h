@@ -61,6 +61,11 @@ struct MazeSnapshot {
   std::vector<std::string> action_labels;
 
   std::vector<GreedyArrow> arrows;
+  // What a dynamics model (chapter 5) learned: for each action a, one arrow per BF from its
+  // center mu_i to the centroid sum_j F_a[j,i] mu_j / sum_j F_a[j,i] of the states F_a moves it
+  // to (eq. 5.6: for MixFS that includes the state-space part); dx = dy = 0 where the column
+  // holds almost nothing. Empty without a model.
+  std::vector<std::vector<GreedyArrow>> model_arrows;
   std::optional<std::array<double, 2>> robot;
 
   int episode = -1;  // no caption part when negative

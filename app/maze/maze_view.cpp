@@ -29,6 +29,7 @@ const QColor kStart(0x59, 0xa1, 0x4f);
 const QColor kGoal(0xe1, 0x57, 0x59);
 const QColor kTrajectory(0xf2, 0x8e, 0x2b);
 const QColor kTarget(0xff, 0x4f, 0xb0);
+const QColor kModel(0xff, 0x9f, 0x1c);  // the dynamics model's arrows: orange, apart from the greedy ink
 
 QColor alpha(QColor c, double a) {
   c.setAlphaF(static_cast<float>(a));
@@ -186,6 +187,18 @@ void MazeView::setShowTrajectory(bool on) {
   Q_EMIT togglesChanged();
 }
 
+void MazeView::setShowModel(bool on) {
+  show_model_ = on;
+  update();
+  Q_EMIT togglesChanged();
+}
+
+void MazeView::setModelAction(int action) {
+  model_action_ = action;
+  update();
+  Q_EMIT togglesChanged();
+}
+
 void MazeView::setSmoothHeatMap(bool on) {
   smooth_heat_map_ = on;
   update();
@@ -200,6 +213,7 @@ void MazeView::setLayerShown(Layer layer, bool on) {
     case Layer::Targets: return setShowTargets(on);
     case Layer::Path: return setShowTrajectory(on);
     case Layer::HeatMap: return setShowHeatMap(on);
+    case Layer::Model: return setShowModel(on);
   }
 }
 
@@ -211,6 +225,7 @@ bool MazeView::layerShown(Layer layer) const {
     case Layer::Targets: return show_targets_;
     case Layer::Path: return show_trajectory_;
     case Layer::HeatMap: return show_heat_map_;
+    case Layer::Model: return show_model_;
   }
   return false;
 }
@@ -229,6 +244,11 @@ bool MazeView::layerAvailable(Layer layer) const {
     case Layer::Targets: return !m.targets.empty();
     case Layer::Path: return !m.trajectory.empty() || m.robot.has_value();
     case Layer::HeatMap: return !heat_image_.isNull();
+    case Layer::Model:
+      return model_action_ >= 0 && static_cast<size_t>(model_action_) < m.model_arrows.size() &&
+             std::any_of(m.model_arrows[static_cast<size_t>(model_action_)].begin(),
+                         m.model_arrows[static_cast<size_t>(model_action_)].end(),
+                         [](const GreedyArrow& a) { return a.dx != 0.0 || a.dy != 0.0; });
   }
   return false;
 }
@@ -358,8 +378,9 @@ MazeView::Layout MazeView::layoutFor(const QSizeF& canvas) const {
 
   // Every layer keeps its entry, greyed when the snapshot lacks it, so that the legend does not
   // reflow while a run fills the snapshot in.
-  static constexpr std::array<Layer, kLayerCount> kOrder = {Layer::Arrows, Layer::Wind,  Layer::Bfs,
-                                                            Layer::Targets, Layer::Path, Layer::HeatMap};
+  static constexpr std::array<Layer, kLayerCount> kOrder = {Layer::Arrows,  Layer::Wind, Layer::Bfs,
+                                                            Layer::Targets, Layer::Path, Layer::HeatMap,
+                                                            Layer::Model};
   const double entryH = line * 1.45;
   const double gapX = f * 0.5;
   const double gapY = f * 0.3;
@@ -374,6 +395,7 @@ MazeView::Layout MazeView::layoutFor(const QSizeF& canvas) const {
       case Layer::Targets: e.label = tr("DCOB targets"); break;
       case Layer::Path: e.label = tr("Path"); break;
       case Layer::HeatMap: e.label = tr("V(x) heat map"); break;
+      case Layer::Model: e.label = tr("Model: %1").arg(modelActionLabel()); break;
     }
     // padding, check box, glyph, label, padding: the same sizes paintLegend() uses
     widths.push_back(f * 0.45 + f * 0.85 + f * 0.4 + f * 2.0 + f * 0.4 + fm.horizontalAdvance(e.label) + f * 0.55);
@@ -505,6 +527,7 @@ void MazeView::paint(QPainter& p, const QSizeF& canvas, bool widget) const {
   paintWalls(p, l.plane);
   if (show_targets_) paintTargets(p, l.plane);
   if (show_trajectory_) paintTrajectory(p, l.plane);
+  if (show_model_ && layerAvailable(Layer::Model)) paintModel(p, l.plane);
   p.restore();
 
   paintFrame(p, l);
@@ -660,6 +683,34 @@ void MazeView::paintArrows(QPainter& p, const QRectF& plane) const {
       const double hx = a.dx * scale / 2;
       const double hy = a.dy * scale / 2;
       drawArrow(p, toCanvas(plane, a.x - hx, a.y - hy), toCanvas(plane, a.x + hx, a.y + hy),
+                pass == 0 ? head * 1.15 : head);
+    }
+  }
+  p.restore();
+}
+
+QString MazeView::modelActionLabel() const {
+  const auto& labels = snapshot_.action_labels;
+  if (model_action_ >= 0 && static_cast<size_t>(model_action_) < labels.size() &&
+      !labels[static_cast<size_t>(model_action_)].empty())
+    return QString::fromStdString(labels[static_cast<size_t>(model_action_)]);
+  return tr("action %1").arg(model_action_);
+}
+
+// From each BF center to where the model moves it, at true length: a teacher sees the walls in
+// the arrows that stop short of them.
+void MazeView::paintModel(QPainter& p, const QRectF& plane) const {
+  const auto& arrows = snapshot_.model_arrows[static_cast<size_t>(model_action_)];
+  const double spacing = 2.0 * snapshot_.half_size / std::sqrt(static_cast<double>(std::max<size_t>(1, arrows.size())));
+  const double head = toCanvasLength(plane, spacing * 0.16) * font_scale_;
+  const double width = std::max(1.2, plane.width() * 0.0022) * font_scale_;
+  p.save();
+  for (int pass = 0; pass < 2; ++pass) {
+    p.setPen(pass == 0 ? QPen(alpha(Qt::black, 0.45), width * 2.4, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin)
+                       : QPen(kModel, width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    for (const GreedyArrow& a : arrows) {
+      if (a.dx == 0.0 && a.dy == 0.0) continue;
+      drawArrow(p, toCanvas(plane, a.x, a.y), toCanvas(plane, a.x + a.dx, a.y + a.dy),
                 pass == 0 ? head * 1.15 : head);
     }
   }
@@ -940,6 +991,13 @@ void MazeView::paintLegendGlyph(QPainter& p, Layer layer, const QRectF& box, dou
       break;
     }
     case Layer::HeatMap: break;
+    case Layer::Model: {
+      const double width = std::max(1.2, font_px * 0.13);
+      p.setPen(QPen(kModel, width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+      drawArrow(p, QPointF(box.left() + w * 0.2, c.y() + hgt * 0.15), QPointF(box.right() - w * 0.2, c.y() - hgt * 0.15),
+                font_px * 0.45);
+      break;
+    }
   }
   p.restore();
 }
@@ -1126,6 +1184,19 @@ void MazeView::contextMenuEvent(QContextMenuEvent* event) {
   toggle(tr("DCOB targets"), show_targets_, &MazeView::setShowTargets);
   toggle(tr("Trajectory"), show_trajectory_, &MazeView::setShowTrajectory);
   toggle(tr("Wind"), show_wind_, &MazeView::setShowWind);
+  toggle(tr("Dynamics model"), show_model_, &MazeView::setShowModel);
+  if (!snapshot_.model_arrows.empty()) {
+    QMenu* which = menu.addMenu(tr("Model action"));
+    const int saved = model_action_;
+    for (int a = 0; a < static_cast<int>(snapshot_.model_arrows.size()); ++a) {
+      model_action_ = a;  // for its label
+      QAction* item = which->addAction(modelActionLabel());
+      item->setCheckable(true);
+      item->setChecked(a == saved);
+      connect(item, &QAction::triggered, this, [this, a] { setModelAction(a); });
+    }
+    model_action_ = saved;
+  }
   menu.addSeparator();
   QMenu* scale = menu.addMenu(tr("Color scale"));
   const auto scaleItem = [&](const QString& text, ValueScale v) {

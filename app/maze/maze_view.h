@@ -19,9 +19,9 @@ class MazeView : public QWidget {
 
  public:
   // The layers a teacher can switch on and off, in the legend's order.
-  enum class Layer { Arrows, Wind, Bfs, Targets, Path, HeatMap };
+  enum class Layer { Arrows, Wind, Bfs, Targets, Path, HeatMap, Model };
   Q_ENUM(Layer)
-  static constexpr int kLayerCount = 6;
+  static constexpr int kLayerCount = 7;
 
   // How V(x) maps to colors. Growing: the range of this run so far, so that a color keeps its
   // meaning while the agent learns (it only widens; resetValueRange() starts it anew). Fixed: the
@@ -51,6 +51,12 @@ class MazeView : public QWidget {
   bool showWind() const { return show_wind_; }
   void setShowTrajectory(bool on);
   bool showTrajectory() const { return show_trajectory_; }
+  // The dynamics model's arrows (chapter 5): where it predicts action `modelAction()` takes each
+  // BF center. The action is an index among the learner's; out-of-range ones draw nothing.
+  void setShowModel(bool on);
+  bool showModel() const { return show_model_; }
+  void setModelAction(int action);
+  int modelAction() const { return model_action_; }
   // Bilinear blending of the heat map cells; off shows the cells as they are.
   void setSmoothHeatMap(bool on);
   bool smoothHeatMap() const { return smooth_heat_map_; }
@@ -132,6 +138,8 @@ class MazeView : public QWidget {
   void paintStartGoal(QPainter& p, const QRectF& plane, double font_px) const;
   void paintArrows(QPainter& p, const QRectF& plane) const;
   void paintTargets(QPainter& p, const QRectF& plane) const;
+  void paintModel(QPainter& p, const QRectF& plane) const;
+  QString modelActionLabel() const;
   void paintTrajectory(QPainter& p, const QRectF& plane) const;
   void paintFrame(QPainter& p, const Layout& l) const;
   void paintColorBar(QPainter& p, const Layout& l) const;
@@ -158,6 +166,8 @@ class MazeView : public QWidget {
   bool show_arrows_ = true;
   bool show_wind_ = true;
   bool show_trajectory_ = true;
+  bool show_model_ = true;
+  int model_action_ = 0;
   bool smooth_heat_map_ = true;
   bool learned_ = false;
   ValueScale value_scale_ = ValueScale::Growing;

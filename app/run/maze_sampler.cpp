@@ -8,6 +8,7 @@
 #include "nodes/action/radial_node.h"
 #include "nodes/bf/ngnet_node.h"
 #include "nodes/fa/fa_nodes.h"
+#include "nodes/model/model_nodes.h"
 #include "sims/maze2d/maze2d_node.h"
 
 namespace skygraph::app {
@@ -38,6 +39,7 @@ void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
       action_ = m.get();
     if (PortBase* p = m->port("avf"); p && p->kind() == PortKind::DataOut && !q_)
       q_ = &static_cast<OutPort<fa::ActionValueFunction*>*>(p)->get();
+    if (auto* d = dynamic_cast<DynamicsModelNode*>(m.get()); d && !model_) model_ = &d->model.get();
   }
   if (!maze_) return;
   base_.valid = true;
@@ -134,6 +136,37 @@ void MazeSampler::fillValues(MazeSnapshot& s) {
     }
 }
 
+void MazeSampler::fillModel(MazeSnapshot& s) {
+  const bf::NGnet* net = network(bf_);
+  if (!net || !model_ || !*model_ || net->dimension() != 2) return;
+  model::FeatureDynamics& m = **model_;
+  // A model of many actions (DCOB's) would be a thicket of arrows; the maze's 4 to 16 read well.
+  if (m.featureSize() != net->size() || m.actionCount() > 16) return;
+  const auto& bfs = net->bfs();
+  s.model_arrows.assign(static_cast<size_t>(m.actionCount()), {});
+  for (int a = 0; a < m.actionCount(); ++a) {
+    // Extracting F_a here (on the engine thread, between steps) computes what planning would:
+    // the run's numbers do not change.
+    const Eigen::MatrixXd& f = m.transitionMatrix(a);
+    for (Eigen::Index i = 0; i < f.cols(); ++i) {
+      const Eigen::VectorXd& mu = bfs[static_cast<size_t>(i)].mu;
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      double mass = 0;
+      for (Eigen::Index j = 0; j < f.rows(); ++j) {
+        c += f(j, i) * bfs[static_cast<size_t>(j)].mu;
+        mass += f(j, i);
+      }
+      GreedyArrow arrow{mu[0], mu[1], 0.0, 0.0};
+      if (mass > 0.05) {
+        c /= mass;
+        arrow.dx = c[0] - mu[0];
+        arrow.dy = c[1] - mu[1];
+      }
+      s.model_arrows[static_cast<size_t>(a)].push_back(arrow);
+    }
+  }
+}
+
 std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, bool settled,
                                                 double period_s) {
   if (!located_) locate(g, loop);
@@ -161,6 +194,7 @@ std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, boo
     values_ = MazeSnapshot{};
     values_.half_size = s.half_size;
     fillValues(values_);
+    fillModel(values_);
     last_values_ = wallClock();
     values_cost_ = last_values_ - now;
   }
@@ -170,6 +204,7 @@ std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, boo
   s.greedy_action = values_.greedy_action;
   s.greedy_q = values_.greedy_q;
   s.arrows = values_.arrows;
+  s.model_arrows = values_.model_arrows;
   return s;
 }
 

@@ -1,5 +1,6 @@
 // Samples a running Maze2D graph for the maze view: the layout, the BFs and DCOB targets, the
-// robot's path in the current episode, V(x) = max_a Q(x, a) on a grid, and greedy arrows.
+// robot's path in the current episode, V(x) = max_a Q(x, a) on a grid, greedy arrows, and where
+// a dynamics model says each action leads.
 // Runs on the engine thread (it only reads modules; it changes nothing).
 #pragma once
 
@@ -16,6 +17,9 @@ class NGnetNode;
 namespace fa {
 class ActionValueFunction;
 }
+namespace model {
+class FeatureDynamics;
+}
 }  // namespace skygraph
 
 namespace skygraph::app {
@@ -31,12 +35,14 @@ class MazeSampler {
  private:
   void locate(Graph& g, EpisodeLoop& loop);
   void fillValues(MazeSnapshot& s);
+  void fillModel(MazeSnapshot& s);
 
   bool located_ = false;
   Maze2D* maze_ = nullptr;
   Module* bf_ = nullptr;
   Module* action_ = nullptr;
   fa::ActionValueFunction* const* q_ = nullptr;
+  model::FeatureDynamics* const* model_ = nullptr;
   const int* episode_now_ = nullptr;
   const double* return_now_ = nullptr;
   const Eigen::VectorXd* x_ = nullptr;

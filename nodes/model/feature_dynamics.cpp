@@ -53,15 +53,17 @@ const Eigen::MatrixXd& FeatureDynamics::transitionMatrix(int a) {
   return f;
 }
 
+// The checks on the hot path build their messages only when they fail.
 void FeatureDynamics::checkAction(int a) const {
-  need(a >= 0 && a < action_count_, "action " + std::to_string(a) + " is not one of the model's " +
-                                        std::to_string(action_count_));
+  if (a < 0 || a >= action_count_)
+    throw std::invalid_argument("action " + std::to_string(a) + " is not one of the model's " +
+                                std::to_string(action_count_));
 }
 
 void FeatureDynamics::checkFeatures(const Eigen::VectorXd& phi, const char* what) const {
-  need(phi.size() == feature_size_, std::string(what) + " has " + std::to_string(phi.size()) +
-                                        " features; the model has " +
-                                        std::to_string(feature_size_));
+  if (phi.size() != feature_size_)
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(phi.size()) +
+                                " features; the model has " + std::to_string(feature_size_));
 }
 
 void FeatureDynamics::markAllChanged() { fresh_.assign(fresh_.size(), false); }
@@ -88,8 +90,11 @@ void SimpleDynamics::update(const Eigen::VectorXd&, const Eigen::VectorXd& phi, 
   checkFeatures(phi, "phi");
   checkFeatures(phi_next, "phi'");
   Eigen::MatrixXd& f = f_[static_cast<size_t>(a)];
-  error_.noalias() = phi_next - f * phi;
-  f.noalias() += (alpha * error_) * phi.transpose();
+  // Written so that Eigen needs no temporaries (this runs at every action).
+  error_ = phi_next;
+  error_.noalias() -= f * phi;
+  error_ *= alpha;
+  f.noalias() += error_ * phi.transpose();
   // Eq. 5.1's F_a is the planning matrix itself, so section 5.3.3's constraint keeps the learned
   // one in range (as SkyAI's Simple model did), not only a copy.
   if (constrained()) constrainTransition(f);
@@ -129,9 +134,9 @@ MixFSDynamics::MixFSDynamics(const bf::NGnet& bfs, int action_count, bool constr
 }
 
 void MixFSDynamics::checkState(const Eigen::VectorXd& x, const char* what) const {
-  need(x.size() == stateSize(), std::string(what) + " has " + std::to_string(x.size()) +
-                                    " elements; the model's state has " +
-                                    std::to_string(stateSize()));
+  if (x.size() != stateSize())
+    throw std::invalid_argument(std::string(what) + " has " + std::to_string(x.size()) +
+                                " elements; the model's state has " + std::to_string(stateSize()));
 }
 
 void MixFSDynamics::update(const Eigen::VectorXd& x, const Eigen::VectorXd& phi, int a,
@@ -144,7 +149,9 @@ void MixFSDynamics::update(const Eigen::VectorXd& x, const Eigen::VectorXd& phi,
   checkFeatures(phi_next, "phi'");
   Parameters& p = p_[static_cast<size_t>(a)];
   // Algorithm 4, lines 1-2: the predictions with the parameters before this update.
-  x_pred_.noalias() = x + p.A * x;
+  // Written so that Eigen needs no temporaries (this runs at every action).
+  x_pred_ = x;
+  x_pred_.noalias() += p.A * x;
   x_pred_.noalias() += p.B * phi;
   x_pred_ += p.d;
   bfs_.features(x_pred_, phi_pred_);
@@ -166,7 +173,8 @@ void MixFSDynamics::predict(const Eigen::VectorXd& x, const Eigen::VectorXd& phi
   checkState(x, "x");
   checkFeatures(phi, "phi");
   const Parameters& p = p_[static_cast<size_t>(a)];
-  x_pred_.noalias() = x + p.A * x;
+  x_pred_ = x;
+  x_pred_.noalias() += p.A * x;
   x_pred_.noalias() += p.B * phi;
   x_pred_ += p.d;
   bfs_.features(x_pred_, phi_next);
@@ -178,7 +186,8 @@ void MixFSDynamics::computeTransition(int a, Eigen::MatrixXd& f) {
   const Parameters& p = p_[static_cast<size_t>(a)];
   for (Eigen::Index i = 0; i < featureSize(); ++i) {
     const Eigen::VectorXd& mu = bfs_.bfs()[static_cast<size_t>(i)].mu;
-    x_pred_.noalias() = mu + p.A * mu;
+    x_pred_ = mu;
+    x_pred_.noalias() += p.A * mu;
     x_pred_ += p.B.col(i);
     x_pred_ += p.d;
     bfs_.features(x_pred_, phi_pred_);

@@ -37,8 +37,8 @@ void DynaMGNode::onTransition(const model::Transition& t) {
   }
   model_update.emit(full);  // lines 13-14, before planning reads the models
   if (t.phi) planner_->enqueue(*t.phi, t.td_error);
-  pops_ = planner_->plan();
   queue_size_ = static_cast<int>(planner_->queue().size());
+  pops_ = planner_->plan();
   if (state.linked()) std::swap(x_, x_next_);
 }
 

@@ -49,7 +49,8 @@ class DynaMGNode final : public Module {
   Signal<model::Transition> model_update{this, "model_update",
                                          "The transition with its states, for the models to learn "
                                          "from before planning."};
-  OutPort<int> queue_size{this, "queue_size", &queue_size_, "Features waiting in the queue."};
+  OutPort<int> queue_size{this, "queue_size", &queue_size_,
+                          "Features waiting in the queue when planning began at the last action."};
   OutPort<int> pops{this, "pops", &pops_, "Features popped at the last action."};
 
   void reset() override;

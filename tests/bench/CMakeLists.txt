@@ -34,3 +34,6 @@ add_dependencies(bench_sweep skygraph-run)
 if(SKYGRAPH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(bench_sweep PRIVATE SKYGRAPH_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
+
+add_executable(bench_models bench_models.cpp)
+target_link_libraries(bench_models PRIVATE skygraph_nodes)

@@ -9,6 +9,9 @@
 #include "nodes/bf/ngnet.h"
 #include "nodes/fa/linear_q.h"
 #include "nodes/fa/wire_fitting.h"
+#include "nodes/model/feature_dynamics.h"
+#include "nodes/model/reward_model.h"
+#include "nodes/rl/mg_sweeping.h"
 #include "nodes/rl/peng_q_lambda.h"
 #include "sims/maze2d/maze2d_world.h"
 
@@ -107,6 +110,42 @@ TEST(HotPath, BFTransActionAllocatesNothing) {
     }
   });
   EXPECT_EQ(n, 0);
+}
+
+// Dyna-MG's step (algorithm 3, lines 12-24) on the maze's 64 BFs: the model updates, the lazy F_a
+// extraction and the sweeping.
+TEST(HotPath, DynaMGStepAllocatesNothing) {
+  const bf::NGnet net(bf::gridAllocation(bf::maze2dGrid()));
+  for (bool mixfs : {true, false}) {
+    std::unique_ptr<model::FeatureDynamics> m;
+    if (mixfs)
+      m = std::make_unique<model::MixFSDynamics>(net, 4, true);
+    else
+      m = std::make_unique<model::SimpleDynamics>(64, 4, true);
+    model::RewardModel r(64, 4);
+    fa::LinearQ q(64, 4);
+    rl::MGPlanner planner(q, *m, r, rl::MGConfig{});
+    Eigen::VectorXd x(2), x2(2), phi(64), phi2(64);
+    // Four points visited in a cycle, action k % 4 always from point k % 4, so that F_a grows
+    // past Th_2 and the sweeps find predecessors; the warm-up sizes everything.
+    auto step = [&](int k) {
+      x = Eigen::Vector2d(-0.8 + 0.3 * (k % 4), 0.1);
+      x2 = Eigen::Vector2d(-0.8 + 0.3 * ((k + 1) % 4), 0.1);
+      net.features(x, phi);
+      net.features(x2, phi2);
+      m->update(x, phi, k % 4, x2, phi2, 0.1);
+      r.update(phi, k % 4, -0.01, 0.1);
+      planner.enqueue(phi, 0.3);
+      planner.plan();
+    };
+    for (int k = 0; k < 50; ++k) step(k);
+    const long n = mallocsDuring([&] {
+      for (int k = 0; k < 200; ++k) step(k);
+    });
+    EXPECT_EQ(n, 0) << (mixfs ? "MixFS" : "Simple");
+    EXPECT_GT(planner.updates(), 0) << "the sweeps must have planned"
+                                     << (mixfs ? " (MixFS)" : " (Simple)");
+  }
 }
 
 }  // namespace

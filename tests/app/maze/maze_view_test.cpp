@@ -94,6 +94,12 @@ MazeSnapshot richSnapshot() {
       m.arrows.push_back({x, y, 0.07 * dx / d, 0.07 * dy / d});
     }
   }
+  // A model that moves every BF 0.3 up for action 0 and 0.3 right for action 1.
+  m.model_arrows.resize(2);
+  for (const auto& b : m.bfs) {
+    m.model_arrows[0].push_back({b.center[0], b.center[1], 0.0, 0.3});
+    m.model_arrows[1].push_back({b.center[0], b.center[1], 0.3, 0.0});
+  }
   return m;
 }
 
@@ -330,7 +336,8 @@ class MazeViewTest : public QObject {
     QSignalSpy spy(&view, &MazeView::togglesChanged);
     const QRectF plane = view.planeRect(view.size());
     const QRectF widget(QPointF(0, 0), QSizeF(view.size()));
-    const Layer all[] = {Layer::Arrows, Layer::Wind, Layer::Bfs, Layer::Targets, Layer::Path, Layer::HeatMap};
+    const Layer all[] = {Layer::Arrows, Layer::Wind,    Layer::Bfs,  Layer::Targets,
+                         Layer::Path,   Layer::HeatMap, Layer::Model};
     std::vector<QRectF> seen;
     for (const Layer layer : all) {
       const QRectF r = view.legendRect(layer, view.size());
@@ -525,7 +532,8 @@ class MazeViewTest : public QObject {
     QVERIFY2(std::abs(big.height() / entry.height() - 1.5) < 0.1, qPrintable(QString::number(big.height() / entry.height())));
     QVERIFY(big.width() > entry.width() * 1.35);
     const QRectF plane = view.planeRect(canvas);
-    const Layer all[] = {Layer::Arrows, Layer::Wind, Layer::Bfs, Layer::Targets, Layer::Path, Layer::HeatMap};
+    const Layer all[] = {Layer::Arrows, Layer::Wind,    Layer::Bfs,  Layer::Targets,
+                         Layer::Path,   Layer::HeatMap, Layer::Model};
     for (const Layer layer : all) {
       const QRectF r = view.legendRect(layer, canvas);
       QVERIFY(!r.intersects(plane));
