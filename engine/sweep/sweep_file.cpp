@@ -210,12 +210,14 @@ void readClaims(Reader& r, const Json& list, Sweep& s) {
     for (const auto& [key, kind] : {std::pair{"above", SweepClaim::Kind::Above},
                                     {"below", SweepClaim::Kind::Below},
                                     {"at_least", SweepClaim::Kind::AtLeast},
-                                    {"at_most", SweepClaim::Kind::AtMost}}) {
+                                    {"at_most", SweepClaim::Kind::AtMost},
+                                    {"faster_than", SweepClaim::Kind::Faster}}) {
       if (!c.contains(key)) continue;
       ++kinds;
       claim.kind = kind;
       const Json& v = c.at(key);
-      const bool compare = kind == SweepClaim::Kind::Above || kind == SweepClaim::Kind::Below;
+      const bool compare = kind == SweepClaim::Kind::Above || kind == SweepClaim::Kind::Below ||
+                           kind == SweepClaim::Kind::Faster;
       if (compare && v.is_string()) {
         claim.other = v.get<std::string>();
       } else if (!compare && v.is_number()) {
@@ -228,7 +230,26 @@ void readClaims(Reader& r, const Json& list, Sweep& s) {
     }
     if (kinds != 1) {
       r.problem(at, std::string("a claim says ") + (kinds ? "only " : "") +
-                        "one of \"above\", \"below\", \"at_least\", \"at_most\"");
+                        "one of \"above\", \"below\", \"at_least\", \"at_most\", "
+                        "\"faster_than\"");
+      continue;
+    }
+    if (claim.kind == SweepClaim::Kind::Faster) {
+      if (s.speed_fraction <= 0) {
+        r.problem(at + "/faster_than", "\"faster_than\" needs \"summary\": {\"speed\": F}, the "
+                                       "fraction of the final return that measures speed");
+        ok = false;
+      }
+      if (c.contains("episodes")) {
+        r.problem(at + "/episodes", "a \"faster_than\" claim compares whole runs: no \"episodes\"");
+        ok = false;
+      }
+      for (const std::string& id : {claim.condition, claim.other})
+        if (!ids.count(id)) {
+          r.problem(at, "no condition '" + id + "' in this sweep");
+          ok = false;
+        }
+      if (ok) s.claims.push_back(std::move(claim));
       continue;
     }
     for (const std::string& id : {claim.condition, claim.other})
@@ -315,8 +336,19 @@ Problems parseSweep(std::string_view text, const std::string& label, const fs::p
   if (const Json* c = r.member(j, "", "conditions", true)) readConditions(r, *c, base, s);
   if (const Json* sum = r.member(j, "", "summary", false)) {
     if (!sum->is_object()) {
-      r.problem("/summary", "\"summary\" is an object with \"windows\" and \"filter_episodes\"");
+      r.problem("/summary", "\"summary\" is an object with \"windows\", \"filter_episodes\" and "
+                            "\"speed\"");
     } else {
+      for (const auto& [key, v] : sum->items())
+        if (key != "windows" && key != "filter_episodes" && key != "speed")
+          r.problem("/summary/" + pointerToken(key),
+                    "unknown key \"" + key + "\" (\"summary\" has windows, filter_episodes, speed)");
+      if (const Json* f = r.member(*sum, "/summary", "speed", false)) {
+        if (!f->is_number() || !(f->get<double>() > 0) || f->get<double>() > 1)
+          r.problem("/summary/speed", "\"speed\" is a fraction in (0, 1] of the final return");
+        else
+          s.speed_fraction = f->get<double>();
+      }
       if (const Json* w = r.member(*sum, "/summary", "windows", false)) {
         if (!w->is_array()) r.problem("/summary/windows", "\"windows\" is a list of [first, last]");
         else

@@ -25,14 +25,16 @@ struct SweepCondition {
 
 // A statement the sweep checks once it has run, with the thesis's words it stands for.
 struct SweepClaim {
-  enum class Kind { Above, Below, AtLeast, AtMost };
+  // Faster: the condition's learning speed (see Sweep::speed_fraction) is an earlier episode
+  // than the other's.
+  enum class Kind { Above, Below, AtLeast, AtMost, Faster };
   std::string text;    // "DCOB above R64 over episodes 100-199"
   std::string thesis;  // the thesis's words
   Kind kind = Kind::Above;
   std::string condition;  // the condition whose mean return is judged
-  std::string other;      // Above/Below: the condition it is compared with
+  std::string other;      // Above/Below/Faster: the condition it is compared with
   double value = 0;       // AtLeast/AtMost: the bound
-  long first = 0, last = 0;  // episodes, inclusive
+  long first = 0, last = 0;  // episodes, inclusive (not for Faster)
 };
 
 struct Sweep {
@@ -45,6 +47,10 @@ struct Sweep {
   long checkpoint_every = 0;
   std::vector<std::pair<long, long>> windows;  // summary windows, episodes inclusive
   double filter_episodes = 0;  // time constant of the thesis's low-pass filter; 0: none
+  // Learning speed (issue: figure 5.2): per run, the first episode from which its low-pass
+  // filtered return stays at or above speed_fraction of the filtered return's final value.
+  // 0: not measured.
+  double speed_fraction = 0;
   std::vector<SweepClaim> claims;
   long slurm_time_s = 24 * 3600;  // per run
   std::string slurm_memory = "2G";

@@ -59,6 +59,15 @@ std::string summaryNumber(double v) {
   return os.str();
 }
 
+long learningSpeed(const std::vector<double>& filtered, double fraction) {
+  const long n = static_cast<long>(filtered.size());
+  if (n == 0 || !(filtered.back() > 0)) return n;
+  const double bar = fraction * filtered.back();
+  long e = n;
+  while (e > 0 && filtered[static_cast<size_t>(e - 1)] >= bar) --e;
+  return e;
+}
+
 bool SweepSummary::complete() const {
   return std::all_of(conditions.begin(), conditions.end(),
                      [](const ConditionSummary& c) { return c.seeds_incomplete.empty(); });
@@ -117,6 +126,7 @@ std::string described(const std::string& condition, const SeedStat& s) {
 SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
   SweepSummary summary;
   std::map<std::string, std::vector<std::vector<double>>> by_condition;
+  std::map<std::string, SeedStat> speeds_;
   for (const SweepCondition& c : s.conditions) {
     ConditionSummary cs;
     cs.id = c.id;
@@ -141,9 +151,29 @@ SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
     for (const SeedStat& st : cs.episodes) means.push_back(st.mean);
     cs.filtered = lowPass(means, s.filter_episodes);
     for (const auto& [a, b] : s.windows) cs.windows.push_back({a, b, windowStat(seeds, a, b)});
+    if (s.speed_fraction > 0) {
+      std::vector<double> speeds;
+      for (const auto& r : seeds) {
+        if (static_cast<long>(r.size()) < s.episodes) continue;
+        const long e = learningSpeed(lowPass(r, s.filter_episodes), s.speed_fraction);
+        cs.speed_never += e == s.episodes;
+        speeds.push_back(static_cast<double>(e));
+      }
+      cs.speed = seedStat(speeds);
+      speeds_[c.id] = cs.speed;
+    }
     summary.conditions.push_back(std::move(cs));
   }
   for (const SweepClaim& c : s.claims) {
+    if (c.kind == SweepClaim::Kind::Faster) {
+      const SeedStat a = speeds_[c.condition], b = speeds_[c.other];
+      ClaimVerdict v{c, a.n && b.n && a.mean < b.mean,
+                     "learning speed " + described(c.condition, a) + " vs " +
+                         described(c.other, b) + " (first episode staying at or above " +
+                         summaryNumber(s.speed_fraction) + " of the final filtered return)"};
+      summary.claims.push_back(std::move(v));
+      continue;
+    }
     const SeedStat a = windowStat(by_condition[c.condition], c.first, c.last);
     ClaimVerdict v{c, false, described(c.condition, a)};
     switch (c.kind) {
@@ -162,6 +192,7 @@ SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
         v.holds = a.n && a.mean <= c.value;
         v.numbers += " vs bound " + summaryNumber(c.value);
         break;
+      case SweepClaim::Kind::Faster: break;  // above
     }
     v.numbers += ", episodes " + std::to_string(c.first) + "-" + std::to_string(c.last);
     summary.claims.push_back(std::move(v));
@@ -228,9 +259,22 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
                          {"ci95", w.stat.half}, {"seeds", w.stat.n}});
     conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows},
                         {"warnings", c.warnings}, {"runs_warned", c.runs_warned}};
+    if (s.speed_fraction > 0)
+      conditions[c.id]["speed"] = {{"mean", c.speed.mean}, {"ci95", c.speed.half},
+                                   {"runs", c.speed.n}, {"never", c.speed_never}};
   }
   md << "\nWindow means are the mean over seeds of each seed's mean return in the window, ± the "
         "half-width of its 95% interval (Student's t), with the number of seeds in brackets.\n";
+  if (s.speed_fraction > 0) {
+    md << "\n## Learning speed\n\nPer run, the first episode from which its return, low-pass "
+          "filtered (time constant " << summaryNumber(s.filter_episodes) << "), stays at or above "
+       << summaryNumber(s.speed_fraction) << " of its final filtered value; mean ± 95% "
+          "half-width over the runs. A run whose final filtered return is not above 0 counts as "
+       << s.episodes << " (never).\n\n| condition | learning speed (episode) | runs never |\n|---|---|---|\n";
+    for (const ConditionSummary& c : summary.conditions)
+      md << "| " << c.id << " | " << summaryNumber(c.speed.mean) << " ± " << summaryNumber(c.speed.half)
+         << " (" << c.speed.n << ") | " << c.speed_never << " |\n";
+  }
   md << "\n## Warnings\n\n";
   for (const ConditionSummary& c : summary.conditions) {
     md << "- " << c.id << ": ";

@@ -23,6 +23,10 @@ double t95(std::size_t df);
 // first-order filter y += (1 - exp(-1/T)) (x - y) from y = x[0]. T = 0 returns x.
 std::vector<double> lowPass(const std::vector<double>& x, double time_constant);
 
+// The first episode from which `filtered` stays at or above `fraction` of its last value; the
+// length of `filtered` when that last value is not above 0 (or `filtered` is empty).
+long learningSpeed(const std::vector<double>& filtered, double fraction);
+
 // The mean of values from several seeds with its spread.
 struct SeedStat {
   double mean = 0, sd = 0, se = 0;
@@ -41,6 +45,11 @@ struct ConditionSummary {
   std::vector<SeedStat> episodes;  // per episode, over the seeds that reached it
   std::vector<double> filtered;    // the means, low-pass filtered as the thesis's figures
   std::vector<WindowMean> windows;
+  // With Sweep::speed_fraction: each run's learning speed (learningSpeed()), over the runs that
+  // finished; `never` counts those whose final filtered return is not above 0 (speed undefined,
+  // counted as the sweep's episodes).
+  SeedStat speed;
+  std::size_t speed_never = 0;
   std::vector<std::uint64_t> seeds_incomplete;  // with fewer rows than the sweep's episodes
   std::size_t runs_begun = 0;                   // runs with at least one episode
   // The modules' warnings in the runs' events.jsonl (an unstable simulation, a BF allocation

@@ -585,5 +585,53 @@ TEST(Sweep, LowPassAndTQuantiles) {
   EXPECT_DOUBLE_EQ(t95(1000), 1.96);
 }
 
+// Learning speed: the first episode from which the curve stays at or above 0.8 of its end.
+TEST(Sweep, LearningSpeedIsWhereTheCurveStaysAboveTheFractionOfItsEnd) {
+  EXPECT_EQ(learningSpeed({-0.5, 0.9, 0.5, 0.85, 0.95, 1.0}, 0.8), 3)
+      << "0.9 at episode 1 does not stay: 0.5 follows; from 3 on all are >= 0.8";
+  EXPECT_EQ(learningSpeed({0.9, 0.95, 1.0}, 0.8), 0);
+  EXPECT_EQ(learningSpeed({0.5, 0.2, -0.1}, 0.8), 3) << "a run that ends at or below 0 never learned";
+  EXPECT_EQ(learningSpeed({}, 0.8), 0);
+}
+
+TEST(Sweep, AFasterClaimComparesTheRunsLearningSpeeds) {
+  const fs::path dir = test::freshDir("sweep-speed");
+  // The chain walk's runs; noslip learns its walk in fewer episodes than slipping ones.
+  const std::string speed = R"(,
+  "claims": [{"text": "noslip learns faster", "condition": "noslip", "faster_than": "alpha-0.05",
+              "thesis": "-"}])";
+  std::string text = chainSweep(30, speed);
+  text.replace(text.find("\"filter_episodes\": 5}"), 21, "\"filter_episodes\": 5, \"speed\": 0.8}");
+  const fs::path file = writeFile(dir, "chain.sweep.json", text);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(runCli({"sweep", file.string(), "--out", out.string()}).code, 0);
+  runCli({"summarize", out.string()});
+  const Json summary = Json::parse(test::readText(out / "summary" / "summary.json"));
+  for (const char* c : {"noslip", "alpha-0.05", "alpha-0.2"}) {
+    const Json& sp = summary["conditions"][c]["speed"];
+    ASSERT_TRUE(sp.is_object()) << c;
+    EXPECT_EQ(sp["runs"], 3) << c;
+    EXPECT_GE(sp["mean"].get<double>(), 0) << c;
+    EXPECT_LE(sp["mean"].get<double>(), 30) << c;
+  }
+  // The verdict is the comparison of those two means, whichever way it goes.
+  const bool faster = summary["conditions"]["noslip"]["speed"]["mean"].get<double>() <
+                      summary["conditions"]["alpha-0.05"]["speed"]["mean"].get<double>();
+  EXPECT_EQ(summary["claims"][0]["holds"].get<bool>(), faster);
+  EXPECT_NE(test::readText(out / "summary" / "summary.md").find("## Learning speed"),
+            std::string::npos);
+
+  // Refused: a speed claim without "speed", with "episodes", and an unknown summary key.
+  Sweep s;
+  std::string bad = chainSweep(30, speed);
+  Problems p = parseSweep(bad, "bad.sweep.json", dir, s);
+  EXPECT_NE(formatProblems(p).find("\"faster_than\" needs \"summary\": {\"speed\": F}"),
+            std::string::npos)
+      << formatProblems(p);
+  bad.replace(bad.find("\"filter_episodes\": 5}"), 21, "\"filter_episodes\": 5, \"filter\": 5}");
+  p = parseSweep(bad, "bad.sweep.json", dir, s);
+  EXPECT_NE(formatProblems(p).find("unknown key \"filter\""), std::string::npos) << formatProblems(p);
+}
+
 }  // namespace
 }  // namespace skygraph
