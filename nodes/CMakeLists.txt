@@ -15,6 +15,8 @@ add_library(skygraph_nodes
   rl/q_lambda_node.cpp
   rl/mg_sweeping.cpp
   rl/dyna_mg_node.cpp
+  rl/fitted_q.cpp
+  rl/fitted_q_node.cpp
   model/feature_dynamics.cpp
   model/reward_model.cpp
   model/model_files.cpp

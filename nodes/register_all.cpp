@@ -10,6 +10,7 @@
 #include "nodes/model/line1d_test_node.h"
 #include "nodes/model/model_nodes.h"
 #include "nodes/rl/dyna_mg_node.h"
+#include "nodes/rl/fitted_q_node.h"
 #include "nodes/rl/q_lambda_node.h"
 #include "nodes/rl/tabular_q.h"
 #include "nodes/util/counter.h"
@@ -42,6 +43,7 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<WireFittingNode>();
   r.add<QLambdaNode>();
   r.add<DynaMGNode>();
+  r.add<FittedQIterationNode>();
   r.add<SimpleDynamicsNode>();
   r.add<MixFSDynamicsNode>();
   r.add<RewardModelNode>();

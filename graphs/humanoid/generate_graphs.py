@@ -93,7 +93,7 @@ SCHEDULES = {
 CH6 = {3: "3dof_grid", 4: "4dof_grid", 5: "5dof_dyn", 6: "6dof_sprdmp", 7: "7dof_sprdmp"}
 
 
-def graph(cond, method, task, schedule="ch4", lying=None):
+def graph(cond, method, task, schedule="ch4", lying=None, fqi=False):
     sch = SCHEDULES[schedule]
     n_d, (alloc, spec) = CONDITIONS[cond]
     over_state = alloc == "file"  # 5-DoF-Dyn's BFs live in eq. 6.20's state
@@ -177,6 +177,14 @@ def graph(cond, method, task, schedule="ch4", lying=None):
         ("task.end", "loop.end_episode"),
         ("loop.episode_end", "learner.episode_end"),
     ]
+    # Q(lambda) combined with fitted Q iteration (section 2.1.2) with section 7.2's N_FQI, N_smp
+    # and step size; its gamma is the learner's. Its episode_end follows the learner's, so the
+    # episode's last four-tuple is stored before the episode is ranked.
+    if fqi:
+        nodes.append({"id": "fqi", "type": "FittedQIteration", "params": {
+            "n_fqi": 3, "n_smp": 10, "alpha": 0.05, "gamma": 0.9, "memory_episodes": 10}})
+        L += [("q.avf", "fqi.avf"), ("learner.transition", "fqi.transition"),
+              ("loop.episode_end", "fqi.episode_end")]
     alloc_text = {"grid": f"BFs on a {'x'.join(map(str, spec)) if alloc == 'grid' else ''} grid "
                           "over the reduced joint angles",
                   "spring_damper": f"{spec} BFs spread by the spring-damper allocation (appendix "
@@ -197,9 +205,14 @@ def graph(cond, method, task, schedule="ch4", lying=None):
             f"configuration of section 2.4.2, {alloc_text}. Peng's Q(lambda), gamma = lambda = "
             f"0.9, {sch['text']}. Actions "
             "end in target joint angles for the robot's own PD servos (5 ms control cycle).")
+    if fqi:
+        desc += (" Q(lambda) is combined with fitted Q iteration (section 2.1.2): every 3 "
+                 "episodes one FQI iteration refits Q over the four-tuples of the top 10 episodes "
+                 "by return (eqs. 2.2-2.3, constant step 0.05 as in section 7.2).")
     return {
         "skygraph": 1,
-        "name": f"HumanoidML-{task_name}, {label}, {method.upper().replace('_', '-')}",
+        "name": f"HumanoidML-{task_name}, {label}, {method.upper().replace('_', '-')}"
+                + (", Q(lambda) + FQI" if fqi else ""),
         "description": desc,
         "params": {
             "max_time": {"value": 20.0, "help": "Episode time limit in seconds (thesis: 20)."},
@@ -267,7 +280,7 @@ def collect_graph():
 LAYOUT = {
     "loop": (0, 0), "robot": (300, 0), "dof": (600, 0), "bf": (900, 0), "q": (1200, 0),
     "task": (300, 320), "act": (600, 320), "learner": (900, 320),
-    "random": (300, 320), "dyn": (900, 0),
+    "random": (300, 320), "dyn": (900, 0), "fqi": (1200, 320),
 }
 
 
@@ -293,6 +306,8 @@ def main():
               graph(cond, "wf_dcob", "crawling_4dof", "ch6", lying=False))
     write(os.path.join(HERE, "crawl_ch6", "dcob_3.json"),
           graph("3dof_grid", "dcob", "crawling_4dof", "ch6", lying=False))
+    write(os.path.join(HERE, "crawl_ch6", "dcob_fqi_3.json"),
+          graph("3dof_grid", "dcob", "crawling_4dof", "ch6", lying=False, fqi=True))
     for m in ["dcob", "wf_dcob", "grid3", "wf3", "grid5", "wf5"]:
         write(os.path.join(HERE, "turn", f"4dof_grid_{m}.json"), graph("4dof_grid", m, "turning"))
     write(os.path.join(HERE, "collect", "5dof_random.json"), collect_graph())

@@ -18,6 +18,7 @@ struct Transition {
   const Eigen::VectorXd* phi_next = nullptr;  // phi(x_{n+1}), also when x_{n+1} is terminal
   bool terminal = false;                      // x_{n+1} ended the episode (goal, out of plane)
   double td_error = 0;                        // delta_n of the learner's update (line 10)
+  const Eigen::VectorXd* u = nullptr;         // u_n, the wire's U when the action is continuous
 };
 
 }  // namespace skygraph::model

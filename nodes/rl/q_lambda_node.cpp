@@ -68,7 +68,8 @@ void QLambdaNode::learn(Taken& a, const Eigen::VectorXd& phi_next, bool terminal
     fail("Q diverged: the TD error is " + formatNumber(td_error_) + " in episode " +
          std::to_string(episodes_));
   a.active = false;
-  transition.emit({nullptr, &a.phi, a.choice, a.reward, nullptr, &phi_next, terminal, td_error_});
+  transition.emit({nullptr, &a.phi, a.choice, a.reward, nullptr, &phi_next, terminal, td_error_,
+                   q_->actionDimension() > 0 ? &a.u : nullptr});
 }
 
 void QLambdaNode::onActionEnd() {

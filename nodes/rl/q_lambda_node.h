@@ -66,7 +66,8 @@ class QLambdaNode final : public Module {
                                             "The chosen wire's U_i (wire-fitting only)."};
   Signal<model::Transition> transition{this, "transition",
                                        "After each update: phi(x_n), u_n, R_n, phi(x_{n+1}) and "
-                                       "the TD error, for a planner (DynaMG) or a model."};
+                                       "the TD error, for a planner (DynaMG), fitted Q "
+                                       "iteration (FittedQIteration) or a model."};
   OutPort<double> alpha{this, "alpha", &alpha_, "The step size of this episode."};
   OutPort<double> tau{this, "tau", &tau_, "The temperature of this episode."};
   OutPort<double> td_error{this, "td_error", &td_error_, "e' of eq. 2.1b at the last update."};
