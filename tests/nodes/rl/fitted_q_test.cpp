@@ -208,6 +208,41 @@ TEST(FittedQIterationGraph, ResumedRunEqualsUninterruptedRun) {
   EXPECT_NE(test::csvWithoutWallTime(o.out_dir), test::csvWithoutWallTime(whole));
 }
 
+// Wire-fitting: each four-tuple carries the wire's U as the learner chose it (the wires move
+// afterwards), so the checkpoint carries it too.
+TEST(FittedQIterationGraph, WireFittingResumesBitForBit) {
+  const fs::path dir = test::freshDir("fqi-wf-graph");
+  Json g = Json::parse(test::readText(test::sourceDir() / "graphs/maze2d/wf_dcob.json"));
+  g["nodes"].push_back({{"id", "fqi"},
+                        {"type", "FittedQIteration"},
+                        {"params", {{"n_fqi", 2}, {"n_smp", 2}, {"memory_episodes", 2}}}});
+  for (auto [from, to] : {std::pair{"q.avf", "fqi.avf"},
+                          std::pair{"learner.transition", "fqi.transition"},
+                          std::pair{"loop.episode_end", "fqi.episode_end"}})
+    g["links"].push_back({{"from", from}, {"to", to}});
+  std::ofstream(dir / "g.json") << g.dump(2);
+  RunOptions o;
+  o.graph_file = dir / "g.json";
+  o.episodes = 8;
+  o.out_dir = test::freshDir("fqi-wf-whole");
+  const fs::path whole = o.out_dir;
+  auto a = test::runGraph(o);
+  ASSERT_EQ(a.code, kExitOk) << a.err;
+  o.episodes = 3;
+  o.out_dir = test::freshDir("fqi-wf-parts");
+  auto b = test::runGraph(o);
+  ASSERT_EQ(b.code, kExitOk) << b.err;
+  const Json checkpoint =
+      Json::parse(test::readText(o.out_dir / "checkpoints/episode-00000003.json"));
+  const Json& memory = checkpoint["modules"]["fqi"]["state"]["memory"];
+  ASSERT_EQ(memory.size(), 2u) << "memory_episodes 2 of the 3 episodes";
+  // WF-DCOB's U_i = (g_i, q_trg_i): an interval factor and a 2-D target.
+  EXPECT_EQ(memory[0]["samples"][0]["u"].size(), 3u) << "the four-tuples keep u";
+  auto c = test::resume(o.out_dir, 8);
+  ASSERT_EQ(c.code, kExitOk) << c.err;
+  EXPECT_EQ(test::csvWithoutWallTime(o.out_dir), test::csvWithoutWallTime(whole));
+}
+
 TEST(FittedQIterationGraph, BadParametersAreRefusedWithTheirPlace) {
   const std::regex place("g\\.json:[0-9]+:[0-9]+: ");
   for (auto [param, value, message] :
