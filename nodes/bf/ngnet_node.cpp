@@ -153,7 +153,12 @@ void NGnetNode::loadState(const Json& s) {
     if (auto err = fromJson(b.at("sigma"), x.sigma)) fail("checkpoint: " + *err);
     g.push_back(std::move(x));
   }
-  net_ = std::make_unique<bf::NGnet>(std::move(g));
+  // In place: modules that took `bfs` at reset (a MixFS model, the reward model) hold a
+  // reference to this object.
+  if (net_)
+    *net_ = bf::NGnet(std::move(g));
+  else
+    net_ = std::make_unique<bf::NGnet>(std::move(g));
   size_ = static_cast<int>(net_->size());
   last_x_.resize(0);
 }
