@@ -54,9 +54,8 @@ void SampleMemory::endEpisode(double total_return) {
   running_.total_return = total_return;
   // Before the first of lower or equal return: the newer of equal returns ranks first and so
   // is dropped last.
-  auto at = std::find_if(episodes_.begin(), episodes_.end(), [&](const SampleEpisode& e) {
-    return e.total_return <= total_return;
-  });
+  auto at = std::find_if(episodes_.begin(), episodes_.end(),
+                         [&](const SampleEpisode& e) { return e.total_return <= total_return; });
   stored_ += static_cast<long>(running_.samples.size());
   episodes_.insert(at, std::move(running_));
   running_ = SampleEpisode{};

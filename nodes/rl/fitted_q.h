@@ -67,10 +67,10 @@ class SampleMemory {
 };
 
 struct FQIConfig {
-  double gamma = 0.9;  // the learner's discount
+  double gamma = 0.9;   // the learner's discount
   double alpha = 0.05;  // section 7.2: a constant step size
-  int n_smp = 10;      // N_smp: the episodes an iteration learns from (section 7.2)
-  int passes = 1;      // sweeps of gradient descent over the training set per iteration
+  int n_smp = 10;       // N_smp: the episodes an iteration learns from (section 7.2)
+  int passes = 1;       // sweeps of gradient descent over the training set per iteration
 };
 
 // What one iteration saw: its training set and the squared error of Q_{N-1} on it.

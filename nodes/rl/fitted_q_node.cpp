@@ -145,8 +145,8 @@ void FittedQIterationNode::loadState(const Json& s) {
     for (std::size_t i = 0; i < s.at("memory").size(); ++i)
       ranked.push_back(episodeFromJson(s.at("memory")[i], q_->featureSize(), continuous,
                                        "episode " + std::to_string(i)));
-    memory_->restore(std::move(ranked),
-                     episodeFromJson(s.at("running"), q_->featureSize(), continuous, "running episode"));
+    memory_->restore(std::move(ranked), episodeFromJson(s.at("running"), q_->featureSize(),
+                                                        continuous, "running episode"));
   } catch (const std::exception& e) {
     fail(std::string("checkpoint: sample memory: ") + e.what());
   }

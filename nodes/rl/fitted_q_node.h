@@ -30,18 +30,16 @@ class FittedQIterationNode final : public Module {
   }
 
   Param<int> n_fqi{this, "n_fqi", 3, "N_FQI: episodes between FQI iterations.", {.min = 1}};
-  Param<int> n_smp{this, "n_smp", 10, "N_smp: the top episodes an iteration learns from.",
-                   {.min = 1}};
-  Param<double> alpha{this, "alpha", 0.05, "The constant step size of the gradient descent.",
-                      {.min = 0, .max = 1}};
+  Param<int> n_smp{
+      this, "n_smp", 10, "N_smp: the top episodes an iteration learns from.", {.min = 1}};
+  Param<double> alpha{
+      this, "alpha", 0.05, "The constant step size of the gradient descent.", {.min = 0, .max = 1}};
   Param<double> gamma{this, "gamma", 0.9, "Discount factor (the learner's).", {.min = 0, .max = 1}};
-  Param<int> passes{this, "passes", 1, "Sweeps of gradient descent over the training set per "
-                    "iteration.", {.min = 1}};
-  Param<int> memory_episodes{this, "memory_episodes", 10,
-                             "Episodes the sample memory keeps, the best by return; at least "
-                             "n_smp.", {.min = 1}};
-  Param<int> max_samples{this, "max_samples", 20000,
-                         "Four-tuples the sample memory keeps in all.", {.min = 1}};
+  Param<int> passes{this, "passes", 1, "Gradient descent sweeps per iteration.", {.min = 1}};
+  Param<int> memory_episodes{
+      this, "memory_episodes", 10, "Episodes kept, the best by return; >= n_smp.", {.min = 1}};
+  Param<int> max_samples{
+      this, "max_samples", 20000, "Four-tuples the sample memory keeps in all.", {.min = 1}};
 
   InPort<fa::ActionValueFunction*> avf{this, "avf", "The learner's Q, refitted in place."};
   Slot<model::Transition> transition{this, "transition",

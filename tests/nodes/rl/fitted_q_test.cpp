@@ -1,6 +1,8 @@
 // Fitted Q iteration (section 2.1.2, eqs. 2.2-2.3): one iteration on a 2-feature, 2-action LinearQ
 // computed by hand, the sample memory's ranking and bounds, a checkpoint of the memory resuming
 // bit for bit, and bad parameters refused where the graph file gives them.
+#include "nodes/rl/fitted_q.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,7 +10,6 @@
 
 #include "engine/file/graph_file.h"
 #include "nodes/fa/linear_q.h"
-#include "nodes/rl/fitted_q.h"
 #include "tests/support/run_helpers.h"
 
 namespace skygraph {
@@ -91,10 +92,9 @@ TEST(FittedQ, EveryPassFitsTheSameTargets) {
 
 TEST(FittedQ, ConfigOutsideItsRangesIsRefused) {
   fa::LinearQ q(2, 2);
-  for (auto change : {+[](rl::FQIConfig& c) { c.alpha = 1.5; },
-                      +[](rl::FQIConfig& c) { c.gamma = -0.1; },
-                      +[](rl::FQIConfig& c) { c.n_smp = 0; },
-                      +[](rl::FQIConfig& c) { c.passes = 0; }}) {
+  for (auto change :
+       {+[](rl::FQIConfig& c) { c.alpha = 1.5; }, +[](rl::FQIConfig& c) { c.gamma = -0.1; },
+        +[](rl::FQIConfig& c) { c.n_smp = 0; }, +[](rl::FQIConfig& c) { c.passes = 0; }}) {
     rl::FQIConfig c;
     change(c);
     EXPECT_THROW(rl::FittedQ(q, c), std::invalid_argument);
@@ -180,11 +180,9 @@ fs::path graphWith(const std::string& dir_name, const Json& params) {
 // N_FQI 2 with a checkpoint after episode 3: the iteration after episode 4 learns from the
 // memory the checkpoint carried, here one kept small enough to have dropped episodes.
 TEST(FittedQIterationGraph, ResumedRunEqualsUninterruptedRun) {
-  const fs::path g = graphWith("fqi-resume-graph", {{"n_fqi", 2},
-                                                    {"n_smp", 2},
-                                                    {"memory_episodes", 2},
-                                                    {"passes", 2},
-                                                    {"alpha", 0.2}});
+  const fs::path g = graphWith(
+      "fqi-resume-graph",
+      {{"n_fqi", 2}, {"n_smp", 2}, {"memory_episodes", 2}, {"passes", 2}, {"alpha", 0.2}});
   RunOptions o;
   o.graph_file = g;
   o.episodes = 8;
@@ -216,9 +214,9 @@ TEST(FittedQIterationGraph, WireFittingResumesBitForBit) {
   g["nodes"].push_back({{"id", "fqi"},
                         {"type", "FittedQIteration"},
                         {"params", {{"n_fqi", 2}, {"n_smp", 2}, {"memory_episodes", 2}}}});
-  for (auto [from, to] : {std::pair{"q.avf", "fqi.avf"},
-                          std::pair{"learner.transition", "fqi.transition"},
-                          std::pair{"loop.episode_end", "fqi.episode_end"}})
+  for (auto [from, to] :
+       {std::pair{"q.avf", "fqi.avf"}, std::pair{"learner.transition", "fqi.transition"},
+        std::pair{"loop.episode_end", "fqi.episode_end"}})
     g["links"].push_back({{"from", from}, {"to", to}});
   std::ofstream(dir / "g.json") << g.dump(2);
   RunOptions o;
@@ -246,8 +244,9 @@ TEST(FittedQIterationGraph, WireFittingResumesBitForBit) {
 TEST(FittedQIterationGraph, BadParametersAreRefusedWithTheirPlace) {
   const std::regex place("g\\.json:[0-9]+:[0-9]+: ");
   for (auto [param, value, message] :
-       {std::tuple{"memory_episodes", Json(5), "an FQI sample memory too small for N_smp "
-                                               "episodes: 5 < n_smp 10"},
+       {std::tuple{"memory_episodes", Json(5),
+                   "an FQI sample memory too small for N_smp "
+                   "episodes: 5 < n_smp 10"},
         std::tuple{"n_fqi", Json(0), ""}, std::tuple{"alpha", Json(1.5), ""}}) {
     const fs::path g = graphWith(std::string("fqi-bad-") + param, {{param, value}});
     LoadResult r = loadGraphFile(g, test::registry());
