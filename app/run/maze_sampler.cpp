@@ -27,7 +27,10 @@ const bf::NGnet* network(Module* bf) {
 }  // namespace
 
 void MazeSampler::locate(Graph& g, EpisodeLoop& loop) {
+  // Everything found before is forgotten: a module it pointed into may be gone.
+  *this = MazeSampler{};
   located_ = true;
+  for (const auto& m : g.modules()) seen_.push_back(m.get());
   episode_now_ = &static_cast<OutPort<int>*>(loop.port("episode"))->get();
   return_now_ = &static_cast<OutPort<double>*>(loop.port("return"))->get();
   for (const auto& m : g.modules()) {
@@ -169,7 +172,12 @@ void MazeSampler::fillModel(MazeSnapshot& s) {
 
 std::optional<MazeSnapshot> MazeSampler::sample(Graph& g, EpisodeLoop& loop, bool settled,
                                                 double period_s) {
-  if (!located_) locate(g, loop);
+  // The canvas may add or remove modules during a run: find the parts again when the modules
+  // are not the ones seen last (a few pointer compares per safe point), as the robot's sampler.
+  const auto& modules = g.modules();
+  bool same = located_ && modules.size() == seen_.size();
+  for (size_t i = 0; same && i < modules.size(); ++i) same = modules[i].get() == seen_[i];
+  if (!same) locate(g, loop);
   if (!maze_) return std::nullopt;
   const long ep = *episode_now_;
   const bool new_episode = ep != episode_ && !settled;

@@ -38,6 +38,7 @@ class MazeSampler {
   void fillModel(MazeSnapshot& s);
 
   bool located_ = false;
+  std::vector<const Module*> seen_;  // the modules at locate(): the canvas may change them
   Maze2D* maze_ = nullptr;
   Module* bf_ = nullptr;
   Module* action_ = nullptr;

@@ -180,7 +180,13 @@ std::optional<std::string> Graph::apply(const StructureChange& change) {
           added.reset();
           return std::nullopt;
         } else if constexpr (std::is_same_v<X, RemoveModule>) {
-          if (!find(x.id)) return "no node '" + x.id + "' to remove";
+          const Module* m = find(x.id);
+          if (!m) return "no node '" + x.id + "' to remove";
+          // Changes are applied at the loop's safe points, inside its runEpisode(): removing it
+          // would free the code that is running.
+          if (m->typeName() == "EpisodeLoop")
+            return "the EpisodeLoop '" + x.id + "' drives the run: it cannot be removed while "
+                   "the graph runs (stop the run first)";
           remove(x.id);
           return std::nullopt;
         } else if constexpr (std::is_same_v<X, Connect>) {

@@ -48,6 +48,13 @@ int takeSweepDirectory(const fs::path& dir, const fs::path& file, const Sweep& s
       error = dir.string() + " holds another sweep ('" + held.value("name", std::string("?")) +
               "', from " + held.value("file", std::string("?")) +
               "): its conditions, seeds or episodes differ; choose another --out";
+    } else if (held["source"] != s.source) {
+      // The same runs, with revised claims, windows or name: the summary follows the file.
+      Json updated = held;
+      updated["name"] = s.name;
+      updated["file"] = fs::absolute(file).string();
+      updated["source"] = s.source;
+      error = writeFileAtomically(dir / "sweep.json", updated.dump(2) + "\n");
     }
   } else {
     for (const auto& e : fs::directory_iterator(dir, ec))

@@ -154,5 +154,21 @@ TEST_F(LoopTest, RemovingAModuleWhileRunningUnlinksIt) {
   for (const Link& l : g->links()) EXPECT_NE(l.to->owner().id(), "counter");
 }
 
+// The canvas deleting the loop while it runs (the monkey found it: a use after free in
+// runEpisode) is refused, and the episode goes on to its end.
+TEST_F(LoopTest, TheRunningLoopCannotBeRemoved) {
+  rec->finish_at_step = 4;
+  rec->on_step = [&](const StepInfo& s) {
+    if (s.step == 1) g->post(RemoveModule{"loop"});
+  };
+  const EpisodeResult r = loop->runEpisode(0);
+  EXPECT_EQ(r.steps, 5) << "steps 0 to 4, as without the request";
+  EXPECT_EQ(g->find("loop"), loop);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back()["refused"],
+            "the EpisodeLoop 'loop' drives the run: it cannot be removed while the graph runs "
+            "(stop the run first)");
+}
+
 }  // namespace
 }  // namespace skygraph
