@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "engine/file/input_file.h"
@@ -116,6 +117,44 @@ void countWarnings(const fs::path& run, std::uint64_t seed, ConditionSummary& cs
   cs.runs_warned += here > 0;
 }
 
+// The speed of the runs' filtered mean curve, and its bootstrap interval over the runs.
+LearningSpeed speedOf(const std::vector<std::vector<double>>& seeds, const Sweep& s) {
+  std::vector<const std::vector<double>*> whole;
+  for (const auto& r : seeds)
+    if (static_cast<long>(r.size()) >= s.episodes) whole.push_back(&r);
+  LearningSpeed out;
+  out.runs = whole.size();
+  if (whole.empty()) return out;
+  const auto n = static_cast<size_t>(s.episodes);
+  std::vector<double> mean(n);
+  auto speedOfPick = [&](const std::vector<size_t>& pick) {
+    std::fill(mean.begin(), mean.end(), 0.0);
+    for (size_t k : pick)
+      for (size_t e = 0; e < n; ++e) mean[e] += (*whole[k])[e];
+    for (double& m : mean) m /= static_cast<double>(pick.size());
+    return static_cast<double>(learningSpeed(lowPass(mean, s.filter_episodes), s.speed_fraction));
+  };
+  std::vector<size_t> pick(whole.size());
+  for (size_t k = 0; k < pick.size(); ++k) pick[k] = k;
+  out.episode = speedOfPick(pick);
+  std::mt19937_64 gen(1);
+  std::uniform_int_distribution<size_t> any(0, whole.size() - 1);
+  std::vector<double> boot;
+  for (int b = 0; b < 1000; ++b) {
+    for (size_t& k : pick) k = any(gen);
+    boot.push_back(speedOfPick(pick));
+  }
+  std::sort(boot.begin(), boot.end());
+  out.low = boot[25];
+  out.high = boot[974];
+  return out;
+}
+
+std::string describedSpeed(const std::string& condition, const LearningSpeed& v) {
+  return condition + " " + summaryNumber(v.episode) + " [" + summaryNumber(v.low) + ", " +
+         summaryNumber(v.high) + "] (" + std::to_string(v.runs) + " runs)";
+}
+
 std::string described(const std::string& condition, const SeedStat& s) {
   return condition + " " + summaryNumber(s.mean) + " ± " + summaryNumber(s.half) + " (" +
          std::to_string(s.n) + " seeds)";
@@ -126,7 +165,7 @@ std::string described(const std::string& condition, const SeedStat& s) {
 SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
   SweepSummary summary;
   std::map<std::string, std::vector<std::vector<double>>> by_condition;
-  std::map<std::string, SeedStat> speeds_;
+  std::map<std::string, LearningSpeed> speeds_;
   for (const SweepCondition& c : s.conditions) {
     ConditionSummary cs;
     cs.id = c.id;
@@ -152,25 +191,19 @@ SweepSummary summarizeRuns(const fs::path& dir, const Sweep& s) {
     cs.filtered = lowPass(means, s.filter_episodes);
     for (const auto& [a, b] : s.windows) cs.windows.push_back({a, b, windowStat(seeds, a, b)});
     if (s.speed_fraction > 0) {
-      std::vector<double> speeds;
-      for (const auto& r : seeds) {
-        if (static_cast<long>(r.size()) < s.episodes) continue;
-        const long e = learningSpeed(lowPass(r, s.filter_episodes), s.speed_fraction);
-        cs.speed_never += e == s.episodes;
-        speeds.push_back(static_cast<double>(e));
-      }
-      cs.speed = seedStat(speeds);
+      cs.speed = speedOf(seeds, s);
       speeds_[c.id] = cs.speed;
     }
     summary.conditions.push_back(std::move(cs));
   }
   for (const SweepClaim& c : s.claims) {
     if (c.kind == SweepClaim::Kind::Faster) {
-      const SeedStat a = speeds_[c.condition], b = speeds_[c.other];
-      ClaimVerdict v{c, a.n && b.n && a.mean < b.mean,
-                     "learning speed " + described(c.condition, a) + " vs " +
-                         described(c.other, b) + " (first episode staying at or above " +
-                         summaryNumber(s.speed_fraction) + " of the final filtered return)"};
+      const LearningSpeed a = speeds_[c.condition], b = speeds_[c.other];
+      ClaimVerdict v{c, a.runs && b.runs && a.episode < b.episode,
+                     "learning speed " + describedSpeed(c.condition, a) + " vs " +
+                         describedSpeed(c.other, b) + " (the first episode from which the filtered "
+                         "mean return stays at or above " + summaryNumber(s.speed_fraction) +
+                         " of its final value, with its 95% bootstrap interval)"};
       summary.claims.push_back(std::move(v));
       continue;
     }
@@ -260,20 +293,22 @@ int summarizeSweep(const fs::path& dir, std::ostream& out, std::ostream& err) {
     conditions[c.id] = {{"seeds_incomplete", c.seeds_incomplete}, {"windows", windows},
                         {"warnings", c.warnings}, {"runs_warned", c.runs_warned}};
     if (s.speed_fraction > 0)
-      conditions[c.id]["speed"] = {{"mean", c.speed.mean}, {"ci95", c.speed.half},
-                                   {"runs", c.speed.n}, {"never", c.speed_never}};
+      conditions[c.id]["speed"] = {{"episode", c.speed.episode}, {"ci95_low", c.speed.low},
+                                   {"ci95_high", c.speed.high}, {"runs", c.speed.runs}};
   }
   md << "\nWindow means are the mean over seeds of each seed's mean return in the window, ± the "
         "half-width of its 95% interval (Student's t), with the number of seeds in brackets.\n";
   if (s.speed_fraction > 0) {
-    md << "\n## Learning speed\n\nPer run, the first episode from which its return, low-pass "
-          "filtered (time constant " << summaryNumber(s.filter_episodes) << "), stays at or above "
-       << summaryNumber(s.speed_fraction) << " of its final filtered value; mean ± 95% "
-          "half-width over the runs. A run whose final filtered return is not above 0 counts as "
-       << s.episodes << " (never).\n\n| condition | learning speed (episode) | runs never |\n|---|---|---|\n";
+    md << "\n## Learning speed\n\nThe first episode from which the mean return over the runs, "
+          "low-pass filtered (time constant " << summaryNumber(s.filter_episodes) << "), stays at or "
+          "above " << summaryNumber(s.speed_fraction) << " of its final value (" << s.episodes
+       << " when that final value is not above 0), with the 95% interval of 1000 bootstrap "
+          "resamples of the runs.\n\n| condition | learning speed (episode) | 95% interval | runs |\n"
+          "|---|---|---|---|\n";
     for (const ConditionSummary& c : summary.conditions)
-      md << "| " << c.id << " | " << summaryNumber(c.speed.mean) << " ± " << summaryNumber(c.speed.half)
-         << " (" << c.speed.n << ") | " << c.speed_never << " |\n";
+      md << "| " << c.id << " | " << summaryNumber(c.speed.episode) << " | "
+         << summaryNumber(c.speed.low) << "-" << summaryNumber(c.speed.high) << " | " << c.speed.runs
+         << " |\n";
   }
   md << "\n## Warnings\n\n";
   for (const ConditionSummary& c : summary.conditions) {

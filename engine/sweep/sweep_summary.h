@@ -35,6 +35,12 @@ struct SeedStat {
 };
 SeedStat seedStat(const std::vector<double>& values);
 
+struct LearningSpeed {
+  double episode = 0;           // of the mean curve; the episode count when it never settles
+  double low = 0, high = 0;     // 95% bootstrap interval
+  std::size_t runs = 0;
+};
+
 struct WindowMean {
   long first = 0, last = 0;  // episodes, inclusive
   SeedStat stat;             // of each seed's mean over the window, for seeds that ran that far
@@ -45,11 +51,10 @@ struct ConditionSummary {
   std::vector<SeedStat> episodes;  // per episode, over the seeds that reached it
   std::vector<double> filtered;    // the means, low-pass filtered as the thesis's figures
   std::vector<WindowMean> windows;
-  // With Sweep::speed_fraction: each run's learning speed (learningSpeed()), over the runs that
-  // finished; `never` counts those whose final filtered return is not above 0 (speed undefined,
-  // counted as the sweep's episodes).
-  SeedStat speed;
-  std::size_t speed_never = 0;
+  // With Sweep::speed_fraction: the learning speed of the filtered mean return (learningSpeed()
+  // of `filtered`, over the runs that finished), and its 95% interval from 1000 bootstrap
+  // resamples of those runs (a fixed seed: the same numbers every time).
+  LearningSpeed speed;
   std::vector<std::uint64_t> seeds_incomplete;  // with fewer rows than the sweep's episodes
   std::size_t runs_begun = 0;                   // runs with at least one episode
   // The modules' warnings in the runs' events.jsonl (an unstable simulation, a BF allocation

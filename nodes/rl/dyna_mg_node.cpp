@@ -22,6 +22,7 @@ void DynaMGNode::reset() {
   if (dynamics.get()->usesState() && !state.linked())
     fail("the dynamics model learns over the state: link `state`");
   queue_size_ = pops_ = 0;
+  zero_features_ = Eigen::VectorXd::Zero(q->featureSize());
 }
 
 void DynaMGNode::onEpisodeStart(const EpisodeInfo&) {
@@ -35,6 +36,7 @@ void DynaMGNode::onTransition(const model::Transition& t) {
     if (!full.x) full.x = &x_;
     if (!full.x_next) full.x_next = &x_next_;
   }
+  if (t.terminal && terminal_model() == "zero") full.phi_next = &zero_features_;
   model_update.emit(full);  // lines 13-14, before planning reads the models
   if (t.phi) planner_->enqueue(*t.phi, t.td_error);
   queue_size_ = static_cast<int>(planner_->queue().size());

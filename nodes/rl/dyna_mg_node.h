@@ -36,6 +36,13 @@ class DynaMGNode final : public Module {
   Param<double> th2{this, "th2", 0.3, "Th_2: how likely a transition must be to make a "
                     "predecessor (eq. 5.4).", {.min = 0, .max = 1}};
 
+  Param<std::string> terminal_model{this, "terminal_model", "observed",
+                                    "What the models learn from a transition that ended the "
+                                    "episode: \"observed\", phi(x') as seen (algorithm 3, "
+                                    "SkyAI), or \"zero\", phi' = 0 (Sutton et al. 2008's episodic "
+                                    "linear Dyna: nothing follows a terminal state, as the "
+                                    "learner's terminal_value \"zero\" says).",
+                                    {.choices = {"observed", "zero"}}};
   InPort<fa::ActionValueFunction*> avf{this, "avf", "The learner's Q; must be a LinearQ."};
   InPort<model::FeatureDynamics*> dynamics{this, "dynamics", "The dynamics model F_a."};
   InPort<model::RewardModel*> reward_model{this, "reward_model", "The reward model b_a."};
@@ -65,6 +72,7 @@ class DynaMGNode final : public Module {
 
   std::unique_ptr<rl::MGPlanner> planner_;
   Eigen::VectorXd x_, x_next_;
+  Eigen::VectorXd zero_features_;
   int queue_size_ = 0;
   int pops_ = 0;
 };

@@ -611,12 +611,21 @@ TEST(Sweep, AFasterClaimComparesTheRunsLearningSpeeds) {
     const Json& sp = summary["conditions"][c]["speed"];
     ASSERT_TRUE(sp.is_object()) << c;
     EXPECT_EQ(sp["runs"], 3) << c;
-    EXPECT_GE(sp["mean"].get<double>(), 0) << c;
-    EXPECT_LE(sp["mean"].get<double>(), 30) << c;
+    EXPECT_GE(sp["episode"].get<double>(), 0) << c;
+    EXPECT_LE(sp["episode"].get<double>(), 30) << c;
+    EXPECT_LE(sp["ci95_low"].get<double>(), sp["ci95_high"].get<double>()) << c;
   }
-  // The verdict is the comparison of those two means, whichever way it goes.
-  const bool faster = summary["conditions"]["noslip"]["speed"]["mean"].get<double>() <
-                      summary["conditions"]["alpha-0.05"]["speed"]["mean"].get<double>();
+  // The mean curve's speed, recomputed here from the summary's filtered column.
+  std::vector<double> filtered;
+  std::istringstream csv(test::readText(out / "summary" / "noslip.csv"));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) filtered.push_back(std::stod(line.substr(line.rfind(',') + 1)));
+  EXPECT_EQ(summary["conditions"]["noslip"]["speed"]["episode"].get<double>(),
+            static_cast<double>(learningSpeed(filtered, 0.8)));
+  // The verdict is the comparison of the two conditions' speeds, whichever way it goes.
+  const bool faster = summary["conditions"]["noslip"]["speed"]["episode"].get<double>() <
+                      summary["conditions"]["alpha-0.05"]["speed"]["episode"].get<double>();
   EXPECT_EQ(summary["claims"][0]["holds"].get<bool>(), faster);
   EXPECT_NE(test::readText(out / "summary" / "summary.md").find("## Learning speed"),
             std::string::npos);

@@ -24,6 +24,7 @@ MODEL_PARAMS = {
     "n_pln": {"value": 5, "help": "N_pln, the planning depth (section 5.5.2); 0 is Q(0)-learning."},
     "reward_sources": {"value": "", "help": "Reward-source file: \"\" (NO_RWD_SRC), \"sources/goal.json\" (GOAL_RWD_SRC) or \"sources/goal_out.json\" (GOAL_OUT_RWD_SRC)."},
     "save_model": {"value": "", "help": "If set, the dynamics model is written to this file in the run directory every 100 episodes."},
+    "terminal_model": {"value": "observed", "help": "What the models learn from the transition that ends an episode: \"observed\" phi(x') (algorithm 3 as written, SkyAI) or \"zero\" (nothing follows a terminal state; README: measured)."},
 }
 
 
@@ -62,7 +63,7 @@ def dyna(kind):
         model["params"]["reuse_file"] = "$reuse_file"
     nodes += [model,
               {"id": "reward_model", "type": "RewardModel", "params": {"alpha": "$alpha", "reward_sources": "$reward_sources"}},
-              {"id": "planner", "type": "DynaMG", "params": {"gamma": 0.9, "alpha": "$alpha", "n_pln": "$n_pln", "th1": 0.2, "th2": 0.3}}]
+              {"id": "planner", "type": "DynaMG", "params": {"gamma": 0.9, "alpha": "$alpha", "n_pln": "$n_pln", "th1": 0.2, "th2": 0.3, "terminal_model": "$terminal_model"}}]
     links = base_links()
     pairs = [("moves.size", "dynamics.action_count"), ("moves.size", "reward_model.action_count"),
              ("bf.bfs", "reward_model.bfs"), ("q.avf", "planner.avf"),
