@@ -630,6 +630,16 @@ TEST(Sweep, AFasterClaimComparesTheRunsLearningSpeeds) {
   EXPECT_NE(test::readText(out / "summary" / "summary.md").find("## Learning speed"),
             std::string::npos);
 
+  // The same runs with a revised claim: the sweep takes the file's new claims (nothing to run),
+  // and the summary judges them.
+  std::string revised = text;
+  revised.replace(revised.find("noslip learns faster"), 20, "noslip is quicker!!!");
+  writeFile(dir, "chain.sweep.json", revised);
+  ASSERT_EQ(runCli({"sweep", file.string(), "--out", out.string()}).code, 0);
+  runCli({"summarize", out.string()});
+  EXPECT_EQ(Json::parse(test::readText(out / "summary" / "summary.json"))["claims"][0]["text"],
+            "noslip is quicker!!!");
+
   // Refused: a speed claim without "speed", with "episodes", and an unknown summary key.
   Sweep s;
   std::string bad = chainSweep(30, speed);

@@ -18,6 +18,7 @@ PARAMS = {
     "tau": {"value": 0.01, "help": "Boltzmann temperature, constant (section 5.5.2: 0.01 in the easy maze, 0.04 in the hard one)."},
     "alpha": {"value": 0.1, "help": "The step size of algorithm 3 for Q, the models and planning (section 5.5.2)."},
     "max_time": {"value": 12.0, "help": "Episode time limit in seconds (section 2.4.1)."},
+    "lambda": {"value": 0.0, "help": "The learner's lambda: 0 is algorithm 3's Q(0); 0.9 is Dyna-MG with Peng's Q(lambda), as chapter 6's LS-planning uses it."},
     "open_plane": {"value": False, "help": "No walls: the plane the reused model is learned on (section 5.4.1)."},
 }
 MODEL_PARAMS = {
@@ -36,7 +37,7 @@ def base_nodes():
         {"id": "moves", "type": "RadialActions", "params": {"directions": 4, "u_max": 0.03, "duration": 0.1}},
         {"id": "q", "type": "LinearQ"},
         {"id": "learner", "type": "QLambda", "params": {
-            "gamma": 0.9, "lambda": 0.0, "alpha0": "$alpha", "alpha_decay": 0.0,
+            "gamma": 0.9, "lambda": "$lambda", "alpha0": "$alpha", "alpha_decay": 0.0,
             "tau0": "$tau", "tau_decay": 0.0, "trace": "accumulating"}},
     ]
 

@@ -195,6 +195,22 @@ class SweepFigureTest : public QObject {
     // --format png writes the PNG only.
     QVERIFY(plot({sweep_, "--out", stem + "-only", "--format", "png"}, tmp_.path()).code == 0);
     QVERIFY(QFile::exists(stem + "-only.png") && !QFile::exists(stem + "-only.svg"));
+
+    // A panel: --conditions draws those alone, --title names it.
+    const Result panel = plot({sweep_, "--out", stem + "-low", "--format", "svg", "--conditions",
+                               "low", "--title", "(b) the low one"},
+                              tmp_.path());
+    QVERIFY2(panel.code == 0, qPrintable(panel.err));
+    QVERIFY2(panel.out.contains("(1 conditions, 3 runs)"), qPrintable(panel.out));
+    QFile low(stem + "-low.svg");
+    QVERIFY(low.open(QIODevice::ReadOnly));
+    const QString low_text = low.readAll();
+    QVERIFY(low_text.contains("<title>(b) the low one</title>"));
+    QVERIFY(low_text.contains("low (3 runs)") && !low_text.contains("high (3 runs)"));
+    const Result unknown = plot({sweep_, "--conditions", "low,middle"}, tmp_.path());
+    QCOMPARE(unknown.code, 2);
+    QVERIFY2(unknown.err.contains("--conditions: the sweep has no condition 'middle' (it has high, low)"),
+             qPrintable(unknown.err));
   }
 
   void badInputIsNamedWithExit2() {

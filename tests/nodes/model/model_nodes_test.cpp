@@ -111,6 +111,49 @@ TEST(DynaMGGraph, AMixFSModelRefusesToRunWithoutTheState) {
       << r.err;
 }
 
+// terminal_model "zero": the transition that ends an episode teaches phi' = 0. After one episode
+// (ended out of the plane or at the goal) the two runs took the same steps, so their Simple
+// models (unconstrained here, to keep the update linear) differ by exactly the last update's
+// alpha phi(x') phi(x)^T: nonnegative, and not zero.
+TEST(DynaMGGraph, ATerminalModelOfZeroTeachesThatNothingFollowsTheEnd) {
+  const fs::path dir = test::freshDir("dyna-terminal");
+  Json g = Json::parse(test::readText(kDyna / "dyna_simple.json"));
+  for (Json& n : g["nodes"])
+    if (n["id"] == "dynamics") n["params"]["constrain"] = false;
+  std::ofstream(dir / "g.json") << g.dump(2);
+  auto learnedF = [&](const std::string& terminal) {
+    RunOptions o;
+    o.graph_file = dir / "g.json";
+    o.out_dir = dir / terminal;
+    o.episodes = 1;
+    o.seed = 1;
+    o.sets = {{"terminal_model", "\"" + terminal + "\""}};
+    auto r = test::runGraph(o);
+    EXPECT_EQ(r.code, kExitOk) << r.err;
+    const Json cp = Json::parse(test::readText(o.out_dir / "checkpoints/episode-00000001.json"));
+    std::vector<Eigen::MatrixXd> f;
+    for (const Json& m : cp["modules"]["dynamics"]["state"]["model"]["F"]) {
+      Eigen::MatrixXd x;
+      EXPECT_FALSE(fromJson(m, x));
+      f.push_back(x);
+    }
+    return f;
+  };
+  const auto seen = learnedF("observed"), zero = learnedF("zero");
+  ASSERT_EQ(seen.size(), 4u);
+  ASSERT_EQ(zero.size(), 4u);
+  double largest = 0;
+  int changed = 0;
+  for (size_t a = 0; a < 4; ++a) {
+    const Eigen::MatrixXd d = seen[a] - zero[a];
+    EXPECT_GE(d.minCoeff(), -1e-12) << "action " << a;
+    largest = std::max(largest, d.maxCoeff());
+    changed += d.cwiseAbs().maxCoeff() > 0;
+  }
+  EXPECT_GT(largest, 1e-3);
+  EXPECT_EQ(changed, 1) << "only the last action's F_a differs";
+}
+
 // Section 5.5.2 in the easy maze, 5 seeds x 20 episodes (the sweep of figure 5.2 runs 25 x 200):
 // MixFS's planning learns the path well before Q(0) does. Measured (seeds 1-5, mean over
 // episodes 0-19): Q(0) -0.29, Dyna-MG (MixFS) 0.12, (MixFS, reuse) with GOAL_OUT_RWD_SRC 0.63
@@ -140,7 +183,11 @@ TEST(DynaMGLearning, MixFSPlanningLearnsTheEasyMazeFasterThanQZero) {
       mean20(kDyna / "dyna_mixfs.json", "dyna-learn-reuse-",
              {{"reuse_file", "\"models/mixfs_open_plane.json\""},
               {"reward_sources", "\"sources/goal_out.json\""}});
+  // Dyna-MG with Peng's Q(lambda) in place of Q(0) (chapter 6's LS-planning): measured 0.43
+  // over the same seeds and episodes.
+  const double with_lambda = mean20(kDyna / "dyna_mixfs.json", "dyna-learn-lambda-", {{"lambda", "0.9"}});
   EXPECT_GT(mixfs, q0 + 0.2) << "Q(0) " << q0 << ", MixFS " << mixfs;
+  EXPECT_GT(with_lambda, q0 + 0.2) << "Q(0) " << q0 << ", MixFS with Q(lambda) " << with_lambda;
   EXPECT_GT(reuse, mixfs + 0.2) << "MixFS " << mixfs << ", reuse with GOAL_OUT " << reuse;
 }
 
