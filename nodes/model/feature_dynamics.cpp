@@ -149,13 +149,7 @@ void MixFSDynamics::update(const Eigen::VectorXd& x, const Eigen::VectorXd& phi,
   checkFeatures(phi_next, "phi'");
   Parameters& p = p_[static_cast<size_t>(a)];
   // Algorithm 4, lines 1-2: the predictions with the parameters before this update.
-  // Written so that Eigen needs no temporaries (this runs at every action).
-  x_pred_ = x;
-  x_pred_.noalias() += p.A * x;
-  x_pred_.noalias() += p.B * phi;
-  x_pred_ += p.d;
-  bfs_.features(x_pred_, phi_pred_);
-  phi_pred_.noalias() += p.dF * phi;
+  predictInto(p, x, phi, phi_pred_);
   // Lines 3-5: the state-space model towards x'.
   x_error_.noalias() = alpha * (x_next - x_pred_);
   p.A.noalias() += x_error_ * x.transpose();
@@ -172,7 +166,13 @@ void MixFSDynamics::predict(const Eigen::VectorXd& x, const Eigen::VectorXd& phi
   checkAction(a);
   checkState(x, "x");
   checkFeatures(phi, "phi");
-  const Parameters& p = p_[static_cast<size_t>(a)];
+  predictInto(p_[static_cast<size_t>(a)], x, phi, phi_next);
+}
+
+void MixFSDynamics::predictInto(const Parameters& p, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& phi, Eigen::VectorXd& phi_next) const {
+  // x~' = x + A x + B phi + d (eq. 5.8), then eq. 5.7; written so that Eigen needs no
+  // temporaries (this runs at every action).
   x_pred_ = x;
   x_pred_.noalias() += p.A * x;
   x_pred_.noalias() += p.B * phi;

@@ -133,6 +133,9 @@ class MixFSDynamics final : public FeatureDynamics {
 
  private:
   void checkState(const Eigen::VectorXd& x, const char* what) const;
+  // Eq. 5.7 with parameters p into phi_next; x~' is left in x_pred_.
+  void predictInto(const Parameters& p, const Eigen::VectorXd& x, const Eigen::VectorXd& phi,
+                   Eigen::VectorXd& phi_next) const;
 
   const bf::NGnet& bfs_;
   std::vector<Parameters> p_;

@@ -21,21 +21,13 @@
 #include "nodes/rl/mg_sweeping.h"
 #include "nodes/rl/peng_q_lambda.h"
 #include "sims/maze2d/maze2d_world.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* malloc(size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(size);
-}
+#include "tests/support/malloc_counter.h"
 
 int main(int argc, char** argv) {
   using namespace skygraph;
   using Clock = std::chrono::steady_clock;
+  using test::g_counting_mallocs;
+  using test::g_mallocs;
   long episodes = 300;
   std::string kind = "mixfs";
   for (int i = 1; i < argc; ++i) {
@@ -93,7 +85,7 @@ int main(int argc, char** argv) {
     bool done = false;
     if (timed) {
       g_mallocs = 0;
-      g_counting = true;
+      g_counting_mallocs = true;
     }
     while (!done) {
       q.choiceValues(phi, values);
@@ -142,7 +134,7 @@ int main(int argc, char** argv) {
       std::swap(phi, phi_next);
     }
     if (timed) {
-      g_counting = false;
+      g_counting_mallocs = false;
       mallocs += g_mallocs.load();
     }
     returns_last = ret;

@@ -1,5 +1,5 @@
-// The per-step and per-action paths allocate nothing: malloc is counted while they run.
-// Eigen and operator new both end in malloc, so one counter sees every heap allocation.
+// The per-step and per-action paths allocate nothing: malloc is counted while they run
+// (tests/support/malloc_counter.h).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,30 +14,12 @@
 #include "nodes/rl/mg_sweeping.h"
 #include "nodes/rl/peng_q_lambda.h"
 #include "sims/maze2d/maze2d_world.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-
-// glibc's own entry point, so this replacement can hand every request on.
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* malloc(size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(size);
-}
+#include "tests/support/malloc_counter.h"
 
 namespace skygraph {
 namespace {
 
-template <class F>
-long mallocsDuring(F&& f) {
-  g_mallocs = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_mallocs.load();
-}
+using test::mallocsDuring;
 
 TEST(HotPath, CounterSeesAnAllocation) {
   EXPECT_GE(mallocsDuring([] {
