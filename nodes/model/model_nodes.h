@@ -1,6 +1,6 @@
-// Chapter 5's models as nodes. A learner's planner (DynaMG) reads them through `model` and
-// updates them on every action it learns from; a model can also learn by itself from any
-// `transition` signal (section 5.5.1's accuracy test; chapter 6's LS-model).
+// Chapter 5's models as nodes. Each learns from the transitions that reach its `transition` slot:
+// a planner's `model_update` (DynaMG sends each one before it plans), section 5.5.1's accuracy
+// test, or, in chapter 6, LS-model; a planner reads it through `model`.
 #pragma once
 
 #include <memory>
@@ -39,8 +39,8 @@ class DynamicsModelNode : public Module {
                         {.min = 1}};
   InPort<int> action_count{this, "action_count", "Number of discrete actions."};
   Slot<model::Transition> transition{this, "transition", handler<&DynamicsModelNode::onTransition>,
-                                     "Learns from one transition (only when no planner updates "
-                                     "this model already)."};
+                                     "Learns from one transition (link DynaMG's model_update "
+                                     "here)."};
   Slot<EpisodeResult> episode_end{this, "episode_end", handler<&DynamicsModelNode::onEpisodeEnd>,
                                   "Counts episodes for save_model (optional)."};
   OutPort<model::FeatureDynamics*> model{this, "model", &model_ptr_,
@@ -138,8 +138,8 @@ class RewardModelNode final : public Module {
   InPort<int> action_count{this, "action_count", "Number of discrete actions."};
   InPort<bf::NGnet> bfs{this, "bfs", "The BFs phi (for the sources' phi(x_i))."};
   Slot<model::Transition> transition{this, "transition", handler<&RewardModelNode::onTransition>,
-                                     "Learns from one transition (only when no planner updates "
-                                     "this model already)."};
+                                     "Learns from one transition (link DynaMG's model_update "
+                                     "here)."};
   OutPort<model::RewardModel*> model{this, "model", &model_ptr_,
                                      "The model, for a planner to read and update."};
 
