@@ -121,7 +121,7 @@ void Graph::post(StructureChange change) {
 
 bool Graph::hasPending() const { return has_pending_.load(std::memory_order_acquire); }
 
-void Graph::applyPending() {
+void Graph::applyPending(const Module* running) {
   if (!hasPending()) return;
   std::vector<StructureChange> changes;
   {
@@ -129,7 +129,9 @@ void Graph::applyPending() {
     changes.swap(pending_);
     has_pending_.store(false, std::memory_order_release);
   }
+  running_ = running;
   for (const auto& c : changes) apply(c);
+  running_ = nullptr;
 }
 
 namespace {
@@ -182,11 +184,9 @@ std::optional<std::string> Graph::apply(const StructureChange& change) {
         } else if constexpr (std::is_same_v<X, RemoveModule>) {
           const Module* m = find(x.id);
           if (!m) return "no node '" + x.id + "' to remove";
-          // Changes are applied at the loop's safe points, inside its runEpisode(): removing it
-          // would free the code that is running.
-          if (m->typeName() == "EpisodeLoop")
-            return "the EpisodeLoop '" + x.id + "' drives the run: it cannot be removed while "
-                   "the graph runs (stop the run first)";
+          if (m == running_)
+            return "'" + x.id + "' is running the graph: it cannot be removed while the run "
+                   "goes on (stop the run first)";
           remove(x.id);
           return std::nullopt;
         } else if constexpr (std::is_same_v<X, Connect>) {

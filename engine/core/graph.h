@@ -76,9 +76,11 @@ class Graph {
   const std::vector<Link>& links() const { return links_; }
 
   // Structure while running: post() is thread-safe; applyPending() runs at safe points on the
-  // engine's thread and publishes an event per change.
+  // engine's thread and publishes an event per change. `running` is the module whose code calls
+  // it (the EpisodeLoop, at its safe points): removing that one is refused, as it would free the
+  // code that is running.
   void post(StructureChange change);
-  void applyPending();
+  void applyPending(const Module* running = nullptr);
   bool hasPending() const;
   // One change, checked like a graph file: a bad one is refused with a reason, never half-made.
   std::optional<std::string> apply(const StructureChange& change);
@@ -130,6 +132,7 @@ class Graph {
   std::atomic<bool> has_pending_{false};
   long episode_ = 0;
   long step_ = 0;
+  const Module* running_ = nullptr;  // applyPending()'s caller, while it applies
   std::filesystem::path run_dir_;
 };
 

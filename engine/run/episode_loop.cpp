@@ -23,7 +23,7 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
   const double h = dt();
   g->setClock(ep, 0);
   episode_start.emit({ep});
-  g->applyPending();
+  g->applyPending(this);
   // The reset state is a safe point too: a viewer shows the episode from its first pose.
   if (hook_) hook_();
   while (end_reason_.empty()) {
@@ -32,7 +32,7 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
     // From the count, not by summing dt, so that time does not drift over long episodes.
     time_ = static_cast<double>(steps) * h;
     g->setClock(ep, steps);
-    if (g->hasPending()) g->applyPending();
+    if (g->hasPending()) g->applyPending(this);
     if (hook_) hook_();
     if (!end_reason_.empty()) break;
     if (max_time() > 0 && time_ >= max_time() - 1e-9 * h) end_reason_ = "max_time";
@@ -43,7 +43,7 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
   // An episode cut short is no episode: no module may learn from its end, and it is run again.
   if (end_reason_ == "stopped") return r;
   episode_end.emit(r);
-  g->applyPending();
+  g->applyPending(this);
   return r;
 }
 

@@ -166,8 +166,8 @@ TEST_F(LoopTest, TheRunningLoopCannotBeRemoved) {
   EXPECT_EQ(g->find("loop"), loop);
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back()["refused"],
-            "the EpisodeLoop 'loop' drives the run: it cannot be removed while the graph runs "
-            "(stop the run first)");
+            "'loop' is running the graph: it cannot be removed while the run goes on (stop the "
+            "run first)");
 }
 
 }  // namespace

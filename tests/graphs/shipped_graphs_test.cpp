@@ -22,8 +22,6 @@ TEST_P(ShippedGraph, Validates) {
 
 TEST_P(ShippedGraph, ResumedRunEqualsUninterruptedRun) {
   const std::string name = GetParam().stem().string();
-  const fs::path whole = test::freshDir("shipped-whole-" + name);
-  const fs::path parts = test::freshDir("shipped-parts-" + name);
   RunOptions o;
   o.graph_file = GetParam();
   // The humanoid's 20 s episodes are cut to 1 s here: this test is about resuming, and the
@@ -32,17 +30,9 @@ TEST_P(ShippedGraph, ResumedRunEqualsUninterruptedRun) {
   if (GetParam().string().find("humanoid") != std::string::npos && g.contains("params") &&
       g["params"].contains("max_time"))
     o.sets = {{"max_time", "1"}};
-  o.episodes = 6;
-  o.out_dir = whole;
-  auto a = test::runGraph(o);
-  ASSERT_EQ(a.code, kExitOk) << a.err;
-  o.episodes = 3;
-  o.out_dir = parts;
-  auto b = test::runGraph(o);
-  ASSERT_EQ(b.code, kExitOk) << b.err;
-  auto c = test::resume(parts, 6);
-  ASSERT_EQ(c.code, kExitOk) << c.err;
-  EXPECT_EQ(test::csvWithoutWallTime(whole), test::csvWithoutWallTime(parts));
+  const auto w = test::runWholeAndResumed(o, 6, 3, "shipped-" + name);
+  ASSERT_EQ(w.error, "");
+  EXPECT_EQ(test::csvWithoutWallTime(w.whole), test::csvWithoutWallTime(w.parts));
 }
 
 INSTANTIATE_TEST_SUITE_P(Graphs, ShippedGraph, ::testing::ValuesIn(shippedGraphs()),

@@ -71,4 +71,31 @@ inline RunOutput resume(const std::filesystem::path& dir, std::optional<long> ep
   return r;
 }
 
+// `o` run for `episodes` at once (in `whole`), and for `cut` episodes then resumed to `episodes`
+// (in `parts`): a resumed run must equal the uninterrupted one. `error` holds the first failing
+// step's stderr.
+struct WholeAndResumed {
+  std::filesystem::path whole, parts;
+  std::string error;
+};
+
+inline WholeAndResumed runWholeAndResumed(RunOptions o, long episodes, long cut,
+                                          const std::string& name) {
+  WholeAndResumed w{freshDir(name + "-whole"), freshDir(name + "-parts"), {}};
+  o.episodes = episodes;
+  o.out_dir = w.whole;
+  if (auto a = runGraph(o); a.code != kExitOk) {
+    w.error = "whole run: " + a.err;
+    return w;
+  }
+  o.episodes = cut;
+  o.out_dir = w.parts;
+  if (auto b = runGraph(o); b.code != kExitOk) {
+    w.error = "first part: " + b.err;
+    return w;
+  }
+  if (auto c = resume(w.parts, episodes); c.code != kExitOk) w.error = "resume: " + c.err;
+  return w;
+}
+
 }  // namespace skygraph::test

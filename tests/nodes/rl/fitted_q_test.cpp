@@ -185,18 +185,10 @@ TEST(FittedQIterationGraph, ResumedRunEqualsUninterruptedRun) {
       {{"n_fqi", 2}, {"n_smp", 2}, {"memory_episodes", 2}, {"passes", 2}, {"alpha", 0.2}});
   RunOptions o;
   o.graph_file = g;
-  o.episodes = 8;
-  o.out_dir = test::freshDir("fqi-whole");
-  const fs::path whole = o.out_dir;
-  auto a = test::runGraph(o);
-  ASSERT_EQ(a.code, kExitOk) << a.err;
-  o.episodes = 3;
-  o.out_dir = test::freshDir("fqi-parts");
-  auto b = test::runGraph(o);
-  ASSERT_EQ(b.code, kExitOk) << b.err;
-  auto c = test::resume(o.out_dir, 8);
-  ASSERT_EQ(c.code, kExitOk) << c.err;
-  EXPECT_EQ(test::csvWithoutWallTime(o.out_dir), test::csvWithoutWallTime(whole));
+  const auto w = test::runWholeAndResumed(o, 8, 3, "fqi");
+  ASSERT_EQ(w.error, "");
+  const fs::path whole = w.whole;
+  EXPECT_EQ(test::csvWithoutWallTime(w.parts), test::csvWithoutWallTime(whole));
   // Without the FQI iterations the same seed learns otherwise: the checkpointed memory mattered.
   o.episodes = 8;
   o.out_dir = test::freshDir("fqi-without");
