@@ -29,6 +29,11 @@ add_library(skygraph_nodes
   action/dcob_node.cpp
   action/radial_node.cpp
   action/grid_node.cpp
+  ls/reward_statistics.cpp
+  ls/ucb_boltzmann.cpp
+  ls/behavior.cpp
+  ls/ls_fusion.cpp
+  ls/transfer.cpp
 )
 target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)
 
