@@ -34,6 +34,7 @@ add_library(skygraph_nodes
   ls/behavior.cpp
   ls/ls_fusion.cpp
   ls/transfer.cpp
+  ls/ls_fusion_node.cpp
 )
 target_link_libraries(skygraph_nodes PUBLIC skygraph_engine skygraph_sims)
 

@@ -7,6 +7,7 @@
 #include "nodes/bf/dynamics_allocation_node.h"
 #include "nodes/bf/ngnet_node.h"
 #include "nodes/fa/fa_nodes.h"
+#include "nodes/ls/ls_fusion_node.h"
 #include "nodes/model/line1d_test_node.h"
 #include "nodes/model/model_nodes.h"
 #include "nodes/rl/dyna_mg_node.h"
@@ -54,6 +55,7 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<RadialWiresNode>();
   r.add<GridActionsNode>();
   r.add<GridWiresNode>();
+  r.add<LSFusionNode>();
 }
 
 }  // namespace skygraph

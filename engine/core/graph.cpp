@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "engine/core/link_check.h"
 #include "engine/run/atomic_file.h"
@@ -130,8 +131,17 @@ void Graph::applyPending(const Module* running) {
     has_pending_.store(false, std::memory_order_release);
   }
   running_ = running;
+  // Modules added by one batch are reset after its links are made, sources first, as at the
+  // start of a run: a learner added with its approximator sizes itself from what it is linked to.
+  std::vector<std::string> added;
+  batch_added_ = &added;
   for (const auto& c : changes) apply(c);
+  batch_added_ = nullptr;
   running_ = nullptr;
+  std::unordered_set<const Module*> subset;
+  for (const std::string& id : added)
+    if (const Module* m = find(id)) subset.insert(m);  // unless removed later in the batch
+  if (!subset.empty()) resetInOrder(&subset);
 }
 
 namespace {
@@ -179,7 +189,10 @@ std::optional<std::string> Graph::apply(const StructureChange& change) {
                    (pr.param.empty() ? "" : ": parameter '" + pr.param + "'") + ": " + pr.message;
           }
           Module& added = add(std::move(m), x.id);
-          added.reset();
+          if (batch_added_)
+            batch_added_->push_back(added.id());
+          else
+            added.reset();
           return std::nullopt;
         } else if constexpr (std::is_same_v<X, RemoveModule>) {
           const Module* m = find(x.id);
@@ -222,7 +235,9 @@ void Graph::publishNote(const Module& m, const std::string& message) {
   publish({{"type", "note"}, {"module", m.id()}, {"message", message}});
 }
 
-void Graph::resetAll() {
+void Graph::resetAll() { resetInOrder(nullptr); }
+
+void Graph::resetInOrder(const std::unordered_set<const Module*>* only) {
   // Depth-first over data links, sources first; a cycle of pulls falls back to file order. With
   // an explicit stack, so that a chain of 100,000 modules cannot overflow the call stack.
   std::unordered_map<const Module*, size_t> index;
@@ -235,8 +250,9 @@ void Graph::resetAll() {
     size_t peer = 0;
   };
   std::vector<Frame> stack;
+  auto chosen = [only](const Module* m) { return !only || only->contains(m); };
   for (size_t root = 0; root < modules_.size(); ++root) {
-    if (state[root] != 0) continue;
+    if (state[root] != 0 || !chosen(modules_[root].get())) continue;
     state[root] = 1;
     stack.push_back({root});
     while (!stack.empty()) {
@@ -251,7 +267,7 @@ void Graph::resetAll() {
           continue;
         }
         const auto it = index.find(&p->peers()[f.peer++]->owner());
-        if (it != index.end() && state[it->second] == 0) source = it->second;
+        if (it != index.end() && state[it->second] == 0 && chosen(it->first)) source = it->second;
       }
       if (source) {
         // Pushed only once `f` is no longer used: the push may move every frame.

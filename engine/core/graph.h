@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <variant>
 #include <vector>
 
@@ -78,7 +79,8 @@ class Graph {
   // Structure while running: post() is thread-safe; applyPending() runs at safe points on the
   // engine's thread and publishes an event per change. `running` is the module whose code calls
   // it (the EpisodeLoop, at its safe points): removing that one is refused, as it would free the
-  // code that is running.
+  // code that is running. Modules a batch adds are reset once the whole batch is applied, in the
+  // order resetAll() uses, so that a group of modules and their links can be added together.
   void post(StructureChange change);
   void applyPending(const Module* running = nullptr);
   bool hasPending() const;
@@ -133,6 +135,9 @@ class Graph {
   long episode_ = 0;
   long step_ = 0;
   const Module* running_ = nullptr;  // applyPending()'s caller, while it applies
+  std::vector<std::string>* batch_added_ = nullptr;  // ids the applying batch added
+  // resetAll() over `only` (all modules when null): sources among them first.
+  void resetInOrder(const std::unordered_set<const Module*>* only);
   std::filesystem::path run_dir_;
 };
 

@@ -22,6 +22,9 @@ EpisodeResult EpisodeLoop::runEpisode(long ep) {
   steps = 0;
   const double h = dt();
   g->setClock(ep, 0);
+  // Before anyone starts the episode: where LS fusion puts the behavior that will run it.
+  episode_prepare.emit({ep});
+  g->applyPending(this);
   episode_start.emit({ep});
   g->applyPending(this);
   // The reset state is a safe point too: a viewer shows the episode from its first pose.

@@ -38,6 +38,10 @@ class EpisodeLoop final : public Module {
   Param<int> max_steps{this, "max_steps", 100000,
                        "Ends an episode after this many control steps; 0: no limit.", {.min = 0}};
 
+  Signal<EpisodeInfo> episode_prepare{
+      this, "episode_prepare",
+      "Before an episode begins: structure changes posted here (LS fusion's choice of the "
+      "behavior module) are made before episode_start."};
   Signal<EpisodeInfo> episode_start{this, "episode_start", "An episode begins."};
   Signal<StepInfo> control_step{this, "control_step", "One control step of length dt."};
   Signal<EpisodeResult> episode_end{this, "episode_end", "The episode ended, with its result."};

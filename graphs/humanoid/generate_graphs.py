@@ -225,6 +225,116 @@ def graph(cond, method, task, schedule="ch4", lying=None, fqi=False):
     }
 
 
+# LS fusion (section 6.6.2): the six DoF configurations as space pairs, each with its default
+# BFs over the reduced joint angles, which LS-freeing maps (eqs. 6.15-6.16). 5-DoF takes its
+# 3^5 grid rather than the dynamics-based BFs of 5-DoF-Dyn: those live in eq. 6.20's state, to
+# which 3-DoF's angle BFs cannot be freed. X_16 has no default BFs (no LS-scratch there); its
+# one-BF template only carries the wiring.
+LSF_SPACES = {3: "3dof_grid", 4: "4dof_grid", 5: "5dof_grid", 6: "6dof_sprdmp", 7: "7dof_sprdmp",
+              16: None}
+
+
+def lsf_graph():
+    sch = SCHEDULES["ch6"]
+    nodes = [
+        {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.005}},
+        {"id": "robot", "type": "Humanoid", "params": {"start_pose": "standing"}},
+        {"id": "task", "type": "HumanoidTask", "params": {"task": "crawling_4dof",
+                                                          "max_time": "$max_time",
+                                                          "unstable_penalty": 0}},
+        {"id": "lsf", "type": "LSFusion", "params": {
+            "spaces": ",".join(f"s{n}" for n in LSF_SPACES), "no_default_bfs": "s16",
+            "task_name": "crawling", "f_ucb": 2.0, "alpha_R": 0.05, "n_lsbh": 10, "n_lssp": 20,
+            "tau_lsd0": 20.0, "tau_lsd_decay": 0.004, "sigma_th": 0.2, "f_accel": 0.95,
+            "transfer_tau0": 0.1, "transfer_tau_decay": 0.02}},
+    ]
+    L = [
+        ("loop.episode_prepare", "lsf.episode_prepare"),
+        ("loop.episode_start", "robot.episode_start"),
+        ("loop.episode_start", "task.episode_start"),
+        ("loop.episode_start", "lsf.episode_start"),
+        # The behavior's action node steps before the robot, as in a single-module graph.
+        ("loop.control_step", "lsf.control_step"),
+        ("loop.control_step", "robot.control_step"),
+        ("loop.control_step", "task.control_step"),
+        ("robot.state", "task.state"),
+        ("robot.body_contact", "task.body_contact"),
+        ("robot.head_contact", "task.head_contact"),
+        ("task.reward", "loop.reward"),
+        ("robot.end", "task.sim_end"),
+        ("robot.end", "loop.end_episode"),
+        ("task.end", "loop.end_episode"),
+        ("loop.episode_end", "lsf.episode_end"),
+    ]
+    for n_d, cond in LSF_SPACES.items():
+        s = f"s{n_d}"
+        bf = {"id": f"{s}_bf", "type": "NGnet", "params": {
+            "noise_center": 0, "noise_inverse_variance": 0, "noise_inverse_covariance": 0}}
+        if cond is None:
+            bf["params"].update({"allocation": "grid", "min": [-PI] * n_d, "max": [PI] * n_d,
+                                 "counts": [1] * n_d, "inverse_variance": []})
+        else:
+            lo = [r[0] for r in RANGES[n_d]]
+            hi = [r[1] for r in RANGES[n_d]]
+            alloc, spec = CONDITIONS[cond][1]
+            if alloc == "grid":
+                bf["params"].update({"allocation": "grid", "min": lo, "max": hi, "counts": spec,
+                                     "inverse_variance": []})
+            else:
+                bf["params"].update({"allocation": "spring_damper", "min": lo, "max": hi,
+                                     "count": spec})
+        nodes += [
+            {"id": f"{s}_dof", "type": "HumanoidDoF", "params": {"dof": n_d}},
+            bf,
+            {"id": f"{s}_act", "type": "WFDCOB", "params": {
+                "interval_ranges": [[0.05, 0.1], [0.1, 0.2], [0.2, 0.3]],
+                "f_abbrev": 0.5 if n_d == 4 else 1.0, "controller": "target"}},
+            {"id": f"{s}_q", "type": "WireFitting"},
+            {"id": f"{s}_learner", "type": "QLambda", "params": {
+                "gamma": 0.9, "lambda": 0.9, "alpha0": "$alpha0", "alpha_decay": 0.002,
+                "alpha_min": sch["alpha_min"], "tau0": "$tau0", "tau_decay": sch["tau_decay"]}},
+        ]
+        L += [
+            ("robot.state", f"{s}_dof.whole_state"),
+            (f"{s}_dof.joint_angles", f"{s}_bf.state"),
+            (f"{s}_dof.joint_angles", f"{s}_act.state"),
+            (f"{s}_bf.features", f"{s}_learner.features"),
+            (f"{s}_bf.size", f"{s}_q.feature_count"),
+            (f"{s}_q.avf", f"{s}_learner.avf"),
+            (f"{s}_bf.features", f"{s}_act.features"),
+            (f"{s}_bf.bfs", f"{s}_act.bfs"),
+            (f"{s}_act.wires", f"{s}_q.wires"),
+            (f"{s}_learner.continuous_action", f"{s}_act.execute"),
+            (f"{s}_act.action_end", f"{s}_learner.action_end"),
+        ]
+    return {
+        "skygraph": 1,
+        "name": "HumanoidML-crawling, LS fusion (LSF)",
+        "description": (
+            "HumanoidML-crawling learned by learning-strategy fusion (thesis section 6.6.2, "
+            "figures 6.3-6.6, table 6.1). The LSFusion node generates WF-DCOB behavior modules "
+            "while the robot learns: LS-scratch in the 3-, 4-, 5-, 6- and 7-DoF configurations, "
+            "LS-accelerating (f_accel 0.95) and LS-freeing along the directions the couplings "
+            "allow (3->5, 3->16, 5->6, 5->16, ...), once a module is trained enough "
+            "(sigma_B / sigma_max_B < 0.2). Every 10 episodes UCB-Boltzmann selection "
+            "(f_UCB 2, tau_lsd = 20 exp(-0.004 N_eps)) picks the behavior of the next ones. "
+            "Each space sN holds its DoF node sN_dof and a template behavior (sN_bf, _act, _q, "
+            "_learner) "
+            "that never runs: generated behaviors lsf/B<n>/... copy it. Scratch modules: "
+            f"Q(lambda), gamma = lambda = 0.9, {sch['text']}; transferred ones tau0 0.1. "
+            "Reward eq. 4.34; the robot starts standing; episodes end after 20 s."),
+        "params": {
+            "max_time": {"value": 20.0, "help": "Episode time limit in seconds (thesis: 20)."},
+            "alpha0": {"value": 0.3, "help": "Initial step size of each behavior's Q(lambda)."},
+            "tau0": {"value": sch["tau0"],
+                     "help": "Initial Boltzmann temperature of a scratch behavior (section 6.6.2)."},
+        },
+        "run": {"episodes": 1000, "seed": 1},
+        "nodes": nodes,
+        "links": [{"from": a, "to": b} for a, b in L],
+    }
+
+
 def collect_graph():
     """Random motions in the 5-DoF configuration, fitted by the dynamics-based allocation."""
     return {
@@ -284,8 +394,18 @@ LAYOUT = {
 }
 
 
+def position(node_id):
+    """The canvas place of a node; LS fusion's spaces sN/... stand in a row each."""
+    if node_id.startswith("s") and "_" in node_id:
+        space, role = node_id.split("_")
+        row = list(LSF_SPACES).index(int(space[1:]))
+        col = ["dof", "bf", "act", "q", "learner"].index(role)
+        return (col * 260, 640 + row * 220)
+    return LAYOUT[node_id] if node_id != "lsf" else (600, 0)
+
+
 def write(path, g):
-    g["ui"] = {"nodes": {n["id"]: {"x": LAYOUT[n["id"]][0], "y": LAYOUT[n["id"]][1]}
+    g["ui"] = {"nodes": {n["id"]: {"x": position(n["id"])[0], "y": position(n["id"])[1]}
                          for n in g["nodes"]}}
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
@@ -308,6 +428,7 @@ def main():
           graph("3dof_grid", "dcob", "crawling_4dof", "ch6", lying=False))
     write(os.path.join(HERE, "crawl_ch6", "dcob_fqi_3.json"),
           graph("3dof_grid", "dcob", "crawling_4dof", "ch6", lying=False, fqi=True))
+    write(os.path.join(HERE, "crawl_ch6", "lsf.json"), lsf_graph())
     for m in ["dcob", "wf_dcob", "grid3", "wf3", "grid5", "wf5"]:
         write(os.path.join(HERE, "turn", f"4dof_grid_{m}.json"), graph("4dof_grid", m, "turning"))
     write(os.path.join(HERE, "collect", "5dof_random.json"), collect_graph())

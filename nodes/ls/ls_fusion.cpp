@@ -81,7 +81,7 @@ std::vector<Behavior> LsFusion::propose(const std::string& task,
   for (const auto& s : spaces_) {
     // LS-scratch (6.5.1): one per command space with default BFs.
     if (params_.scratch && s.command && s.default_bfs && !hasAny(task, Strategy::scratch, s.id))
-      proposal(Strategy::scratch, s, nullptr, "S(" + s.id + ")");
+      proposal(Strategy::scratch, s, nullptr, "S(" + s.name() + ")");
     // LS-accelerating (6.5.2): from each trained module of the same spaces, once per source.
     if (params_.accelerating && s.command)
       for (const auto& b : behaviors_)
@@ -95,12 +95,13 @@ std::vector<Behavior> LsFusion::propose(const std::string& task,
         for (const auto& b : behaviors_)
           if (b.task == task && b.space == d.src && b.stats.converged(params_.sigma_th) &&
               !has(task, Strategy::freeing, s.id, b.id))
-            proposal(Strategy::freeing, s, &b, b.lineage + "->F(" + d.src + "->" + d.dest + ")");
+            proposal(Strategy::freeing, s, &b,
+                     b.lineage + "->F(" + space(d.src).name() + "->" + s.name() + ")");
       }
     // LS-planning (6.5.4): one per discrete space with default BFs and models for the task.
     if (params_.planning && s.discrete && s.default_bfs && models && models(s.id, task) &&
         !hasAny(task, Strategy::planning, s.id))
-      proposal(Strategy::planning, s, nullptr, "P(" + s.id + ")");
+      proposal(Strategy::planning, s, nullptr, "P(" + s.name() + ")");
   }
   return out;
 }

@@ -20,10 +20,12 @@ namespace skygraph::ls {
 
 // A pair (U, X) of section 6.4: here, one DoF configuration's command and state spaces.
 struct SpacePair {
-  std::string id;           // e.g. "3"
+  std::string id;           // e.g. "s3"
   bool command = true;      // U is a command space U~ (what scratch, accelerating, freeing use)
   bool default_bfs = true;  // X has default BFs (X_16 has none: no scratch module there)
   bool discrete = false;    // U is a discrete action space (what planning uses)
+  std::string label;        // in lineages, e.g. "3" for S(3)->F(3->5); empty: the id
+  const std::string& name() const { return label.empty() ? id : label; }
 };
 
 // Freeing is possible from space `src` to space `dest` (section 6.5.3).

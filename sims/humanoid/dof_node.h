@@ -43,6 +43,11 @@ class HumanoidDoFNode final : public Module {
   OutPort<Eigen::VectorXd> whole_command{this, "whole_command", &HumanoidDoFNode::wholeCommand,
                                          "u_w = C_U u for the Humanoid's `command`."};
   OutPort<int> size{this, "size", &n_d_, "N_D, the number of reduced joints."};
+  // What LS fusion frees behaviors between (section 6.5.3): C_U, and how the angles are read.
+  OutPort<Eigen::MatrixXd> coupling_matrix{this, "coupling_matrix", &C_U_,
+                                           "C_U (17 x N_D): u_w = C_U u."};
+  OutPort<Eigen::MatrixXd> angle_reduction{this, "angle_reduction", &C_q_,
+                                           "C_q (N_D x 17): the reduced angles q_ND = C_q q."};
 
   std::vector<ConfigProblem> configure() override;
   void reset() override;

@@ -22,9 +22,13 @@ class Recorder final : public Module {
   std::vector<std::string> log;
   long finish_at_step = -1;
   std::function<void(const StepInfo&)> on_step;
+  std::function<void(const EpisodeInfo&)> on_start;
 
  private:
-  void onStart(const EpisodeInfo& e) { log.push_back("start " + std::to_string(e.episode)); }
+  void onStart(const EpisodeInfo& e) {
+    log.push_back("start " + std::to_string(e.episode));
+    if (on_start) on_start(e);
+  }
   void onStep(const StepInfo& s) {
     log.push_back("step " + std::to_string(s.step) + " t=" + std::to_string(s.time));
     reward.emit(0.5);
@@ -122,6 +126,30 @@ TEST_F(LoopTest, StructureChangesWaitForTheNextSafePointAndArePublished) {
   EXPECT_EQ(events[0]["step"], 2);
   EXPECT_EQ(events[1]["type"], "connect");
   EXPECT_FALSE(events[1].contains("refused"));
+}
+
+// What LS fusion does: at episode_prepare it posts a module and its link to episode_start; the
+// loop makes them before the episode begins, so the new module hears this episode's start.
+TEST_F(LoopTest, ChangesPostedAtEpisodePrepareAreMadeBeforeTheEpisodeStarts) {
+  rec->finish_at_step = 1;
+  ASSERT_EQ(g->connect("loop.episode_prepare", "rec.start"), std::nullopt);
+  rec->log.clear();
+  bool posted = false;
+  // The recorder's start slot now hears episode_prepare first: post from there.
+  auto* r = rec;
+  r->on_start = [&](const EpisodeInfo&) {
+    if (posted) return;
+    posted = true;
+    g->post(AddModule{"late", "TestRecorder", Json::object()});
+    g->post(Connect{"loop.episode_start", "late.start"});
+  };
+  loop->runEpisode(0);
+  auto* late = dynamic_cast<Recorder*>(g->find("late"));
+  ASSERT_NE(late, nullptr);
+  EXPECT_EQ(late->log, (std::vector<std::string>{"start 0"}));
+  // The recorder heard the prepare, then the start.
+  EXPECT_EQ(r->log[0], "start 0");
+  EXPECT_EQ(r->log[1], "start 0");
 }
 
 TEST_F(LoopTest, BadStructureChangeIsRefusedWithAReasonAndChangesNothing) {

@@ -47,6 +47,31 @@ TEST(Graph, ResetAllSurvivesACycleOfPulls) {
   EXPECT_EQ(log.size(), 2u);
 }
 
+// A group of modules posted with its links (as LS fusion adds a behavior) is reset once the
+// links exist, sources first; the modules already there are not reset again.
+TEST(Graph, ModulesAddedInOneBatchAreResetAfterItsLinksSourcesFirst) {
+  NodeRegistry reg;
+  reg.add<Stage>();
+  Graph g(reg, 1);
+  std::vector<std::string> log;
+  Stage::log = &log;
+  g.add(reg.create("TestStage"), "old");
+  g.post(AddModule{"B0/c", "TestStage", Json::object()});
+  g.post(AddModule{"B0/a", "TestStage", Json::object()});
+  g.post(AddModule{"B0/b", "TestStage", Json::object()});
+  g.post(AddModule{"gone", "TestStage", Json::object()});
+  g.post(Connect{"old.out", "B0/a.in"});
+  g.post(Connect{"B0/a.out", "B0/b.in"});
+  g.post(Connect{"B0/b.out", "B0/c.in"});
+  g.post(RemoveModule{"gone"});
+  g.applyPending();
+  EXPECT_EQ(log, (std::vector<std::string>{"B0/a", "B0/b", "B0/c"}));
+  // One change applied on its own (the canvas's) resets at once, as before.
+  log.clear();
+  ASSERT_EQ(g.apply(AddModule{"d", "TestStage", Json::object()}), std::nullopt);
+  EXPECT_EQ(log, (std::vector<std::string>{"d"}));
+}
+
 TEST(Graph, OutputPathStaysInsideTheRunDirectory) {
   Graph g(test::registry(), 1);
   std::string why;
