@@ -17,6 +17,9 @@
 #include "nodes/util/mtest.h"
 #include "nodes/util/random_actions.h"
 #include "nodes/util/repeater.h"
+#include "sims/bioloid/bioloid_dof.h"
+#include "sims/bioloid/bioloid_node.h"
+#include "sims/bioloid/bioloid_task.h"
 #include "sims/chain_walk/chain_walk.h"
 #include "sims/humanoid/dof_node.h"
 #include "sims/humanoid/humanoid_node.h"
@@ -38,6 +41,9 @@ void registerAllNodes(NodeRegistry& r) {
   r.add<HumanoidNode>();
   r.add<HumanoidDoFNode>();
   r.add<HumanoidTaskNode>();
+  r.add<BioloidNode>();
+  r.add<BioloidDoFNode>();
+  r.add<BioloidTaskNode>();
   r.add<RandomActions>();
   r.add<LinearQNode>();
   r.add<WireFittingNode>();

@@ -13,6 +13,11 @@ add_library(skygraph_sims
   humanoid/dof_config.cpp
   humanoid/dof_node.cpp
   humanoid/humanoid_task.cpp
+  bioloid/spider_model.cpp
+  bioloid/ir_filter.cpp
+  bioloid/bioloid_node.cpp
+  bioloid/bioloid_dof.cpp
+  bioloid/bioloid_task.cpp
 )
 target_link_libraries(skygraph_sims PUBLIC skygraph_engine PkgConfig::ODE)
 

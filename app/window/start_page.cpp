@@ -34,6 +34,7 @@ constexpr TaskFolder kTasks[] = {
     {"humanoid/crawl", "HumanoidML: crawling (section 4.5.2)"},
     {"humanoid/turn", "HumanoidML: turning (section 4.5.2)"},
     {"humanoid", "HumanoidML: the robot, and motions for dynamics-based allocation"},
+    {"bioloid", "BioloidML: the King Spider crawling to a wall (section 4.5.3)"},
     {"bench", "Benchmarks"},
 };
 

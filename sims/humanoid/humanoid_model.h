@@ -69,7 +69,9 @@ class LowPass2 {
  public:
   LowPass2(double cutoff_hz, double q, double dt);
   double step(double x);
-  void reset() { x1_ = x2_ = y1_ = y2_ = 0; }
+  // Starts at rest at `steady` (its gain at zero frequency is 1), so that a signal that does not
+  // start from zero passes without a transient.
+  void reset(double steady = 0) { x1_ = x2_ = y1_ = y2_ = steady; }
 
  private:
   double b0_, b1_, b2_, a1_, a2_;

@@ -24,10 +24,13 @@ TEST_P(ShippedGraph, ResumedRunEqualsUninterruptedRun) {
   const std::string name = GetParam().stem().string();
   RunOptions o;
   o.graph_file = GetParam();
-  // The humanoid's 20 s episodes are cut to 1 s here: this test is about resuming, and the
-  // forty humanoid graphs would otherwise take minutes.
+  // The humanoid's 20 s episodes and the King Spider's 50 s ones are cut to 1 s here: this test
+  // is about resuming, and the robot graphs would otherwise take minutes.
   const Json g = Json::parse(test::readText(GetParam()));
-  if (GetParam().string().find("humanoid") != std::string::npos && g.contains("params") &&
+  const std::string path = GetParam().string();
+  const bool robot = path.find("humanoid") != std::string::npos ||
+                     path.find("bioloid") != std::string::npos;
+  if (robot && g.contains("params") &&
       g["params"].contains("max_time"))
     o.sets = {{"max_time", "1"}};
   const auto w = test::runWholeAndResumed(o, 6, 3, "shipped-" + name);
