@@ -26,15 +26,21 @@ METHODS = {
 }
 
 TASK_TEXT = ("The King Spider (18 AX-12 servos) learns to crawl towards a wall: r = v_IR - "
-             "0.15 (eq. 2.22), v_IR the low-pass filtered velocity from the IR distance d_IR; "
+             "0.15 (eq. 2.22), v_IR the low-pass filtered velocity from the IR distance d_IR "
+             "(in centimetres); "
              "each episode starts in the pose q1 = -q2 = -pi/9, q3..q18 = 0 and ends after 50 s "
              "or when the robot touches the wall.")
+
+
+STEPPER_PARAM = {"value": "quick", "help": "ODE's solver for the King Spider: \"quick\" (a "
+                 "third of the exact stepper's time per episode) or \"exact\"."}
 
 
 def robot_nodes():
     return [
         {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1}},
-        {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation"}},
+        {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation",
+                                                      "stepper": "$stepper"}},
         {"id": "dof", "type": "BioloidDoF", "params": {"dof": 5}},
         {"id": "task", "type": "BioloidTask", "params": {"max_time": "$max_time"}},
     ]
@@ -103,6 +109,7 @@ def graph(method):
             "max_time": {"value": 50.0, "help": "Episode time limit in seconds (thesis: 50)."},
             "alpha0": {"value": 0.3, "help": "Initial step size of Q(lambda) (section 4.5.3)."},
             "tau0": {"value": 0.1, "help": "Initial Boltzmann temperature (section 4.5.3)."},
+            "stepper": STEPPER_PARAM,
         },
         "run": {"episodes": 80, "seed": 1},
         "nodes": nodes,
@@ -120,11 +127,13 @@ def stand_graph():
                        "checks the simulation (`skygraph-run render graphs/bioloid/stand.json` "
                        "draws it). The learning graphs of section 4.5.3 are crawl_dcob.json and "
                        "crawl_grid3.json.",
-        "params": {"max_time": {"value": 5.0, "help": "How long the robot stands (s)."}},
+        "params": {"max_time": {"value": 5.0, "help": "How long the robot stands (s)."},
+                   "stepper": STEPPER_PARAM},
         "run": {"episodes": 1},
         "nodes": [
             {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1, "max_time": "$max_time"}},
-            {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation"}},
+            {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation",
+                                                          "stepper": "$stepper"}},
         ],
         "links": [{"from": a, "to": b} for a, b in [
             ("loop.episode_start", "robot.episode_start"),

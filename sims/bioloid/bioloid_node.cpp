@@ -57,14 +57,13 @@ void BioloidNode::reset() {
 void BioloidNode::placeAtStart() {
   model_->reset(start_angles());
   ended_ = false;
-  filter_.reset(model_->irDistance());
+  filter_.reset(model_->irDistance() / ir_unit());
   publish();
-  v_ir_ = filter_.velocity();
 }
 
 void BioloidNode::publish() {
   q_ = model_->jointAngles();
-  distance_ = model_->irDistance();
+  distance_ = model_->irDistance() / ir_unit();
   d_ir_ = filter_.distance();
   v_ir_ = filter_.velocity();
   wall_contact_ = model_->wallContact();
@@ -84,7 +83,7 @@ void BioloidNode::onControlStep(const StepInfo& step) {
     }
   }
   model_->step(step.dt);
-  filter_.update(model_->irDistance(), step.dt);
+  filter_.update(model_->irDistance() / ir_unit(), step.dt);
   publish();
   if (model_->unstable()) {
     ended_ = true;

@@ -27,7 +27,8 @@ class BioloidNode final : public Module, public render::SceneSource {
             "1.6 kg; each servo a position loop with the AX-12's 1.5 Nm and 59 rpm). Each "
             "control cycle (the thesis's 0.1 s) it applies `command` (18 goal angles in rad, "
             "clamped to the limits) and publishes the joint angles, the IR distance and its "
-            "low-pass filtered d_IR and v_IR (0.5 Hz, Q 0.8, as SkyAI). `wall_contact` says a "
+            "low-pass filtered d_IR and v_IR (0.5 Hz, Q 0.8, as SkyAI), in centimetres by default "
+            "(ir_unit). `wall_contact` says a "
             "part touched the wall. A simulation that becomes unstable ends the episode with "
             "reason \"unstable\"."};
   }
@@ -47,6 +48,12 @@ class BioloidNode final : public Module, public render::SceneSource {
   Param<double> ir_range{this, "ir_range", 1.5,
                          "The IR sensor's largest reading; it reads this when it looks away.",
                          {.min = 0.05, .unit = "m"}};
+  Param<double> ir_unit{this, "ir_unit", 0.01,
+                        "The length of one unit of the distance outputs: centimetres by default. "
+                        "SkyAI's d_IR was the AX-S1's reading turned into a unit of a few "
+                        "centimetres, (255 + 28.4) / (raw + 28.4); in centimetres eq. 2.22's 0.15 "
+                        "and the thesis's temperature 0.1 keep the scale they had.",
+                        {.min = 1e-6, .unit = "m"}};
   Param<std::string> stepper{this, "stepper", "exact",
                              "ODE's solver: \"exact\" (dWorldStep) or \"quick\" (dWorldQuickStep, "
                              "solver_iterations per 1 ms step).",
@@ -62,10 +69,11 @@ class BioloidNode final : public Module, public render::SceneSource {
                                   {.required = false}};
   OutPort<Eigen::VectorXd> joint_angles{this, "joint_angles", &q_,
                                         "x_w of section 2.4.3: the 18 joint angles (rad)."};
-  OutPort<double> distance{this, "distance", &distance_, "The IR sensor's raw reading (m)."};
-  OutPort<double> d_ir{this, "d_ir", &d_ir_, "d_IR, the low-pass filtered distance (m)."};
+  OutPort<double> distance{this, "distance", &distance_,
+                           "The IR sensor's raw reading (in ir_unit, cm by default)."};
+  OutPort<double> d_ir{this, "d_ir", &d_ir_, "d_IR, the low-pass filtered distance (ir_unit)."};
   OutPort<double> v_ir{this, "v_ir", &v_ir_,
-                       "v_IR, the filtered velocity towards the wall from d_IR (m/s)."};
+                       "v_IR, the filtered velocity towards the wall from d_IR (ir_unit/s)."};
   OutPort<bool> wall_contact{this, "wall_contact", &wall_contact_,
                              "A part of the robot touched the wall during the last cycle."};
   Signal<EpisodeEnd> end{this, "end", "\"unstable\" when the simulation blows up."};

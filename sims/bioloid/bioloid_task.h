@@ -12,7 +12,8 @@ class BioloidTaskNode final : public Module {
     return {"BioloidTask", "task",
             "BioloidML-crawling of thesis section 2.4.3: each control cycle (link it after the "
             "Bioloid's) pays r(t) dt with r = v_IR - 0.15 (eq. 2.22), so the return is the "
-            "distance crawled towards the wall less 0.15 per second. The episode ends after "
+            "distance crawled towards the wall (in the Bioloid's ir_unit, cm) less 0.15 per "
+            "second. The episode ends after "
             "max_time (50 s) or when the robot touches the wall (reason \"wall\"; on the real "
             "robot the operator decides)."};
   }
@@ -21,7 +22,7 @@ class BioloidTaskNode final : public Module {
                          {.min = 0.0, .unit = "s"}};
   Param<double> time_penalty{this, "time_penalty", 0.15,
                              "The constant of eq. 2.22, the penalty per second of elapsed time.",
-                             {.unit = "m/s"}};
+                             {.unit = "ir_unit/s"}};
   Param<bool> end_at_wall{this, "end_at_wall", true, "End the episode when the robot touches "
                           "the wall."};
 

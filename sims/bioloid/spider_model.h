@@ -38,7 +38,7 @@ struct SpiderOptions {
   // The exact (Dantzig LCP) stepper is what SkyAI used for its simulations; quickstep is faster.
   bool quick_step = false;
   int quick_step_iterations = 20;
-  double time_step = 0.001;
+  double time_step = 0.002;
   // The AX-12's position loop as a velocity servo: speed = servo_gain (target - q), clipped at
   // max_speed, with at most torque_limit (ODE's joint motor, implicit, so stiff yet stable).
   double servo_gain = 20.0;

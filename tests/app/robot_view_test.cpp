@@ -129,6 +129,35 @@ class RobotViewTest : public QObject {
     QVERIFY(test::luminanceVariance(v->grab().toImage()) > 100);
   }
 
+  // The King Spider of graphs/bioloid in the same view: its blue-gray body in the middle of
+  // the picture, its near-black servos around it.
+  void theStandingKingSpiderShowsInTheRobotView() {
+    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(source("graphs/bioloid/stand.json")));
+    RobotView* v = w.robotView();
+    v->setRenderSize(QSize(640, 480));
+    QVERIFY(runToEnd(w, 1));
+    QTRY_VERIFY(v->hasFrame());
+    QCOMPARE(v->presence(), RobotView::Presence::Robot);
+    const QImage img = v->frameImage();
+    int centre_body = 0, servos = 0;
+    for (int y = img.height() / 4; y < img.height() * 3 / 4; ++y)
+      for (int x = img.width() / 4; x < img.width() * 3 / 4; ++x) {
+        const QRgb c = img.pixel(x, y);
+        centre_body += qBlue(c) - qRed(c) >= 18 && qGray(c) < 160;
+        servos += std::abs(qBlue(c) - qRed(c)) < 16 && qGray(c) < 67;
+      }
+    qInfo("King Spider frame: body pixels %d in the middle (of %d), servo pixels %d",
+          centre_body, bodyPixels(img), servos);
+    QVERIFY2(centre_body > 2000, "the spider's body is not in the middle of the picture");
+    QVERIFY2(centre_body == bodyPixels(img), "blue-gray pixels outside the middle");
+    QVERIFY2(servos > 2000, "the spider's servos are not in the picture");
+    QVERIFY(std::abs(v->lastFrame().sim_time - 5.0) < 1e-6);
+  }
+
   // The frame fills the dock, and the camera follows the robot, orbits as the mouse drags and
   // zooms with the wheel, before a run and while it is paused.
   void theCameraOrbitsAndZoomsAndTheFrameFillsTheView() {

@@ -43,7 +43,9 @@ TEST(BioloidNode, RunsInSimulationAndPublishesItsSensors) {
   EXPECT_NEAR(q->get()[0], -M_PI / 9, 0.02);
   EXPECT_NEAR(q->get()[1], M_PI / 9, 0.02);
   const auto* d = static_cast<OutPort<double>*>(r.graph->findPort("robot.distance"));
-  EXPECT_NEAR(d->get(), 0.6, 0.005);  // standing still in front of the wall
+  EXPECT_NEAR(d->get(), 60.0, 0.5);  // standing still 0.6 m from the wall, in centimetres
+  const auto* v = static_cast<OutPort<double>*>(r.graph->findPort("robot.v_ir"));
+  EXPECT_NEAR(v->get(), 0.0, 0.5);
   const auto* qn = static_cast<OutPort<Eigen::VectorXd>*>(r.graph->findPort("dof.joint_angles"));
   ASSERT_EQ(qn->get().size(), 5);
   EXPECT_NEAR(qn->get()[0], q->get()[0], 1e-12);  // q1 represents {q1, q2}
