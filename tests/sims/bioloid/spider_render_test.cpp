@@ -2,9 +2,14 @@
 // ahead of it when the camera looks that way.
 #include <gtest/gtest.h>
 
+#include <png.h>
+
+#include <filesystem>
+
 #include "sims/bioloid/bioloid_node.h"
 #include "sims/render/png.h"
 #include "sims/render/renderer.h"
+#include "tests/support/cli.h"
 
 namespace skygraph {
 namespace {
@@ -80,6 +85,38 @@ TEST(SpiderRender, LookingForwardTheWallIsAhead) {
   EXPECT_GT(body, 500);
   // The wall is beyond the robot: above it in the picture, not below.
   EXPECT_GT(count(img, 0, 320, 0, 110, wallColour), count(img, 0, 320, 130, 240, wallColour));
+}
+
+render::Image readPng(const std::filesystem::path& path) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  render::Image image;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) return image;
+  png.format = PNG_FORMAT_RGBA;
+  image.rgba.resize(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, image.rgba.data(), 0, nullptr)) return {};
+  image.width = static_cast<int>(png.width);
+  image.height = static_cast<int>(png.height);
+  return image;
+}
+
+// `skygraph-run render` on a learning graph: a 3 FPS contact sheet as figure 4.18's, here of a
+// 1 s episode, with the spider in every frame.
+TEST(SpiderRender, SkygraphRunRendersTheCrawlingGraphAsAContactSheet) {
+  const std::filesystem::path dir = test::freshDir("bioloid-render");
+  const auto r = test::runCli({"render", (test::sourceDir() / "graphs/bioloid/crawl_dcob.json").string(),
+                               "--set", "max_time=1", "--fps", "3", "--sheet-from", "0",
+                               "--sheet-frames", "4", "--frames", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (int k = 0; k < 4; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame-%05d.png", k);
+    const render::Image frame = readPng(dir / name);
+    ASSERT_EQ(frame.width, 640) << name;
+    EXPECT_GT(count(frame, 240, 400, 150, 330, bodyColour), 2000) << name;
+  }
+  const render::Image sheet = readPng(dir / "sheet.png");
+  EXPECT_GT(sheet.width, 4 * 300);
 }
 
 }  // namespace
