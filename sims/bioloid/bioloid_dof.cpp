@@ -9,7 +9,8 @@ namespace skygraph {
 Eigen::MatrixXd BioloidDoFNode::fiveDofCoupling() {
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(bioloid::kJointCount, 5);
   // Rows are q1..q18; a group's left joints +u, its right joints -u.
-  const int groups[5][4] = {{1, 2, 0, 0}, {3, 4, 5, 6}, {7, 8, 0, 0}, {9, 10, 11, 12}, {15, 16, 0, 0}};
+  const int groups[5][4] = {
+      {1, 2, 0, 0}, {3, 4, 5, 6}, {7, 8, 0, 0}, {9, 10, 11, 12}, {15, 16, 0, 0}};
   for (int g = 0; g < 5; ++g)
     for (int q : groups[g])
       if (q > 0) C(q - 1, g) = q % 2 == 1 ? 1.0 : -1.0;
@@ -22,8 +23,9 @@ std::vector<ConfigProblem> BioloidDoFNode::configure() {
   } else if (dof() == 18) {
     C_U_ = Eigen::MatrixXd::Identity(bioloid::kJointCount, bioloid::kJointCount);
   } else {
-    return {{"dof", "is " + std::to_string(dof()) + "; the King Spider's configurations are 5 "
-                    "(section 2.4.3) and 18"}};
+    return {{"dof", "is " + std::to_string(dof()) +
+                        "; the King Spider's configurations are 5 "
+                        "(section 2.4.3) and 18"}};
   }
   n_d_ = static_cast<int>(C_U_.cols());
   // The representative of a group is its first joint, read with the group's sign.

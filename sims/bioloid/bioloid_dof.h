@@ -19,12 +19,12 @@ class BioloidDoFNode final : public Module {
             "reduced `command`, for the Bioloid's command. dof 18 passes every joint through."};
   }
 
-  Param<int> dof{this, "dof", 5, "5 (the thesis's configuration) or 18 (every joint its own).",
-                 {.min = 1}};
+  Param<int> dof{
+      this, "dof", 5, "5 (the thesis's configuration) or 18 (every joint its own).", {.min = 1}};
 
   InPort<Eigen::VectorXd> whole_angles{this, "whole_angles", "The Bioloid's 18 joint angles."};
-  InPort<Eigen::VectorXd> command{this, "command", "The reduced command u (N_D values).",
-                                  {.required = false}};
+  InPort<Eigen::VectorXd> command{
+      this, "command", "The reduced command u (N_D values).", {.required = false}};
   OutPort<Eigen::VectorXd> joint_angles{this, "joint_angles", &BioloidDoFNode::angles,
                                         "q_ND, the reduced joint angles."};
   OutPort<Eigen::VectorXd> whole_command{this, "whole_command", &BioloidDoFNode::wholeCommand,

@@ -15,9 +15,10 @@ Eigen::VectorXd BioloidNode::startPose() {
 std::vector<ConfigProblem> BioloidNode::configure() {
   std::vector<ConfigProblem> problems;
   if (connection() == "port")
-    problems.push_back({"connection", "\"port\" (the servo bus) needs the Dynamixel driver of "
-                                      "drivers/, which this build does not have yet; use "
-                                      "\"simulation\""});
+    problems.push_back({"connection",
+                        "\"port\" (the servo bus) needs the Dynamixel driver of "
+                        "drivers/, which this build does not have yet; use "
+                        "\"simulation\""});
   else if (connection() != "simulation")
     problems.push_back({"connection", "unknown connection \"" + connection() +
                                           "\"; this build has \"simulation\" (the ODE King "
@@ -30,15 +31,17 @@ std::vector<ConfigProblem> BioloidNode::configure() {
     for (int j = 0; j < bioloid::kJointCount; ++j) {
       const bioloid::JointRange r = bioloid::SpiderModel::jointRange(j);
       if (!std::isfinite(q[j]) || q[j] < r.lo - 1e-9 || q[j] > r.hi + 1e-9)
-        problems.push_back({"start_angles", "q" + std::to_string(j + 1) + " = " +
-                                                formatNumber(q[j]) + " rad is outside its limits [" +
-                                                formatNumber(r.lo) + ", " + formatNumber(r.hi) + "]"});
+        problems.push_back(
+            {"start_angles", "q" + std::to_string(j + 1) + " = " + formatNumber(q[j]) +
+                                 " rad is outside its limits [" + formatNumber(r.lo) + ", " +
+                                 formatNumber(r.hi) + "]"});
     }
   }
   if (ir_range() <= wall_distance())
     problems.push_back({"ir_range", "is " + formatNumber(ir_range()) +
                                         " m, not beyond the wall's " +
-                                        formatNumber(wall_distance()) + " m: the sensor would not "
+                                        formatNumber(wall_distance()) +
+                                        " m: the sensor would not "
                                         "see the wall at the start"});
   return problems;
 }
@@ -69,7 +72,9 @@ void BioloidNode::publish() {
   wall_contact_ = model_->wallContact();
 }
 
-void BioloidNode::onEpisodeStart(const EpisodeInfo&) { placeAtStart(); }
+void BioloidNode::onEpisodeStart(const EpisodeInfo&) {
+  placeAtStart();
+}
 
 void BioloidNode::onControlStep(const StepInfo& step) {
   if (ended_) return;
@@ -108,7 +113,7 @@ void appendSpiderScene(const bioloid::SpiderModel& model, render::Scene& scene) 
   // The body blue-gray as the humanoid's, the servos of the legs dark as the AX-12's case, the
   // wall a warm white so that it reads apart from the ground.
   for (const bioloid::Shape& s : model.shapes())
-    add(s, s.link == bioloid::kBodyLink                 ? std::array<float, 3>{0.55f, 0.6f, 0.7f}
+    add(s, s.link == bioloid::kBodyLink              ? std::array<float, 3>{0.55f, 0.6f, 0.7f}
            : s.kind == bioloid::Shape::Kind::capsule ? std::array<float, 3>{0.7f, 0.7f, 0.7f}
                                                      : std::array<float, 3>{0.3f, 0.3f, 0.32f});
   add(model.wallShape(), {0.85f, 0.75f, 0.6f});
@@ -118,6 +123,8 @@ void appendSpiderScene(const bioloid::SpiderModel& model, render::Scene& scene) 
   scene.grid_spacing = 0.1;
 }
 
-void BioloidNode::appendScene(render::Scene& scene) const { appendSpiderScene(*model_, scene); }
+void BioloidNode::appendScene(render::Scene& scene) const {
+  appendSpiderScene(*model_, scene);
+}
 
 }  // namespace skygraph

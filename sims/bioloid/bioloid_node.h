@@ -41,32 +41,40 @@ class BioloidNode final : public Module, public render::SceneSource {
       this, "start_angles", startPose(),
       "The 18 joint angles (rad) each episode starts from; default the BioloidML-crawling pose "
       "q1 = -q2 = -pi/9, q3..q18 = 0 (section 2.4.3)."};
-  Param<double> wall_distance{this, "wall_distance", 1.0,
+  Param<double> wall_distance{this,
+                              "wall_distance",
+                              1.0,
                               "The IR reading at the start: how far the wall stands ahead of "
                               "the sensor.",
                               {.min = 0.05, .unit = "m"}};
-  Param<double> ir_range{this, "ir_range", 1.5,
+  Param<double> ir_range{this,
+                         "ir_range",
+                         1.5,
                          "The IR sensor's largest reading; it reads this when it looks away.",
                          {.min = 0.05, .unit = "m"}};
-  Param<double> ir_unit{this, "ir_unit", 0.01,
+  Param<double> ir_unit{this,
+                        "ir_unit",
+                        0.01,
                         "The length of one unit of the distance outputs: centimetres by default. "
                         "SkyAI's d_IR was the AX-S1's reading turned into a unit of a few "
                         "centimetres, (255 + 28.4) / (raw + 28.4); in centimetres eq. 2.22's 0.15 "
                         "and the thesis's temperature 0.1 keep the scale they had.",
                         {.min = 1e-6, .unit = "m"}};
-  Param<std::string> stepper{this, "stepper", "exact",
+  Param<std::string> stepper{this,
+                             "stepper",
+                             "exact",
                              "ODE's solver: \"exact\" (dWorldStep) or \"quick\" (dWorldQuickStep, "
                              "solver_iterations per 1 ms step).",
                              {.choices = {"exact", "quick"}}};
-  Param<int> solver_iterations{this, "solver_iterations", 20,
-                               "Iterations of ODE's quick stepper per step.", {.min = 1}};
+  Param<int> solver_iterations{
+      this, "solver_iterations", 20, "Iterations of ODE's quick stepper per step.", {.min = 1}};
 
   Slot<EpisodeInfo> episode_start{this, "episode_start", handler<&BioloidNode::onEpisodeStart>,
                                   "Puts the robot in its start pose, the wall ahead."};
   Slot<StepInfo> control_step{this, "control_step", handler<&BioloidNode::onControlStep>,
                               "Sends `command` and lets one control cycle pass."};
-  InPort<Eigen::VectorXd> command{this, "command", "18 goal joint angles (rad).",
-                                  {.required = false}};
+  InPort<Eigen::VectorXd> command{
+      this, "command", "18 goal joint angles (rad).", {.required = false}};
   OutPort<Eigen::VectorXd> joint_angles{this, "joint_angles", &q_,
                                         "x_w of section 2.4.3: the 18 joint angles (rad)."};
   OutPort<double> distance{this, "distance", &distance_,

@@ -29,7 +29,9 @@ void BioloidTaskNode::onControlStep(const StepInfo& step) {
   }
 }
 
-void BioloidTaskNode::saveState(Json& s) const { s = {{"time", time_}, {"ended", ended_}}; }
+void BioloidTaskNode::saveState(Json& s) const {
+  s = {{"time", time_}, {"ended", ended_}};
+}
 
 void BioloidTaskNode::loadState(const Json& s) {
   time_ = s.at("time");

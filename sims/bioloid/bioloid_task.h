@@ -18,12 +18,15 @@ class BioloidTaskNode final : public Module {
             "robot the operator decides)."};
   }
 
-  Param<double> max_time{this, "max_time", 50.0, "The episode ends once t > max_time.",
-                         {.min = 0.0, .unit = "s"}};
-  Param<double> time_penalty{this, "time_penalty", 0.15,
+  Param<double> max_time{
+      this, "max_time", 50.0, "The episode ends once t > max_time.", {.min = 0.0, .unit = "s"}};
+  Param<double> time_penalty{this,
+                             "time_penalty",
+                             0.15,
                              "The constant of eq. 2.22, the penalty per second of elapsed time.",
                              {.unit = "ir_unit/s"}};
-  Param<bool> end_at_wall{this, "end_at_wall", true, "End the episode when the robot touches "
+  Param<bool> end_at_wall{this, "end_at_wall", true,
+                          "End the episode when the robot touches "
                           "the wall."};
 
   Slot<EpisodeInfo> episode_start{this, "episode_start", handler<&BioloidTaskNode::onEpisodeStart>,
@@ -31,8 +34,8 @@ class BioloidTaskNode final : public Module {
   Slot<StepInfo> control_step{this, "control_step", handler<&BioloidTaskNode::onControlStep>,
                               "Pays this cycle's reward (link after the Bioloid's step)."};
   InPort<double> v_ir{this, "v_ir", "v_IR, the Bioloid's filtered velocity towards the wall."};
-  InPort<bool> wall_contact{this, "wall_contact", "The robot touched the wall.",
-                            {.required = false}};
+  InPort<bool> wall_contact{
+      this, "wall_contact", "The robot touched the wall.", {.required = false}};
   Signal<double> reward{this, "reward", "r(t) dt for each control cycle."};
   Signal<EpisodeEnd> end{this, "end", "\"max_time\" or \"wall\"."};
 

@@ -42,8 +42,12 @@ constexpr double kMinDeg[kJointCount] = {-45, 20,  -90, -90, -80, -90, -45, -45,
 // shank), side s (0 left, 1 right). The hips turn about z, the thigh and shank about the leg's
 // horizontal cross axis (x at zero yaw), one axis for both sides, so that mirrored joints have
 // opposite signs (SkyAI's coupling q1 = -q2, q3 = -q4, ...).
-int jointOf(int pair, int part, int side) { return 6 * pair + 2 * part + side; }
-int linkOfJoint(int j) { return j + 1; }
+int jointOf(int pair, int part, int side) {
+  return 6 * pair + 2 * part + side;
+}
+int linkOfJoint(int j) {
+  return j + 1;
+}
 
 struct LinkSpec {
   Shape::Kind kind;
@@ -69,11 +73,12 @@ std::array<LinkSpec, kLinkCount> linkSpecs() {
       const double y0 = out * 0.5 * by;
       s[linkOfJoint(jointOf(p, 0, side))] = {Shape::Kind::box, V(link_w, coxa_l, link_h), link_mass,
                                              V(mount_x[p], y0 + out * 0.5 * coxa_l, 0)};
-      s[linkOfJoint(jointOf(p, 1, side))] = {Shape::Kind::box, V(link_w, femur_l, link_h), link_mass,
+      s[linkOfJoint(jointOf(p, 1, side))] = {Shape::Kind::box, V(link_w, femur_l, link_h),
+                                             link_mass,
                                              V(mount_x[p], y0 + out * (coxa_l + 0.5 * femur_l), 0)};
-      s[linkOfJoint(jointOf(p, 2, side))] = {Shape::Kind::capsule, V(tibia_r, tibia_l - 2 * tibia_r, 0),
-                                             tibia_mass,
-                                             V(mount_x[p], y0 + out * (coxa_l + femur_l), -0.5 * tibia_l)};
+      s[linkOfJoint(jointOf(p, 2, side))] = {
+          Shape::Kind::capsule, V(tibia_r, tibia_l - 2 * tibia_r, 0), tibia_mass,
+          V(mount_x[p], y0 + out * (coxa_l + femur_l), -0.5 * tibia_l)};
     }
   return s;
 }
@@ -87,7 +92,8 @@ std::array<JointSpec, kJointCount> jointSpecs() {
       const double y0 = out * 0.5 * by;
       const int hip = jointOf(p, 0, side), thigh = jointOf(p, 1, side), shank = jointOf(p, 2, side);
       s[hip] = {kBodyLink, linkOfJoint(hip), V::UnitZ(), V(mount_x[p], y0, 0)};
-      s[thigh] = {linkOfJoint(hip), linkOfJoint(thigh), V::UnitX(), V(mount_x[p], y0 + out * coxa_l, 0)};
+      s[thigh] = {linkOfJoint(hip), linkOfJoint(thigh), V::UnitX(),
+                  V(mount_x[p], y0 + out * coxa_l, 0)};
       s[shank] = {linkOfJoint(thigh), linkOfJoint(shank), V::UnitX(),
                   V(mount_x[p], y0 + out * (coxa_l + femur_l), 0)};
     }
@@ -302,7 +308,8 @@ void SpiderModel::step(double dt_total) {
   for (long k = 0; k < n; ++k) {
     for (int j = 0; j < kJointCount; ++j) {
       const double v = options_.servo_gain * (targets_[j] - hingeAngle(j));
-      dJointSetHingeParam(joints_[j], dParamVel, std::clamp(v, -options_.max_speed, options_.max_speed));
+      dJointSetHingeParam(joints_[j], dParamVel,
+                          std::clamp(v, -options_.max_speed, options_.max_speed));
     }
     // Only the ground and the wall: the legs do not collide with each other or with the body (a
     // leg's swing keeps it clear of the body; adjacent legs could meet at the ends of their
@@ -350,7 +357,9 @@ bool SpiderModel::unstable() const {
   return false;
 }
 
-double SpiderModel::hingeAngle(int j) const { return dJointGetHingeAngle(joints_[j]); }
+double SpiderModel::hingeAngle(int j) const {
+  return dJointGetHingeAngle(joints_[j]);
+}
 
 Eigen::VectorXd SpiderModel::jointAngles() const {
   Eigen::VectorXd q(kJointCount);
@@ -381,7 +390,9 @@ Eigen::Vector3d SpiderModel::irPosition() const {
   return bodyPosition() + bodyRotation() * Eigen::Vector3d(kSensorForward, 0, 0);
 }
 
-Eigen::Vector3d SpiderModel::irAxis() const { return bodyRotation().col(0); }
+Eigen::Vector3d SpiderModel::irAxis() const {
+  return bodyRotation().col(0);
+}
 
 double SpiderModel::irDistance() const {
   const Eigen::Vector3d p = irPosition(), a = irAxis();

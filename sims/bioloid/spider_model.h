@@ -4,7 +4,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <array>
 #include <vector>
 
@@ -24,7 +23,7 @@ using humanoid::JointRange;
 using humanoid::LinkMass;
 using humanoid::Shape;
 
-inline constexpr int kJointCount = 18;           // q1 .. q18
+inline constexpr int kJointCount = 18;              // q1 .. q18
 inline constexpr int kLinkCount = 1 + kJointCount;  // the body, then the child of each joint
 inline constexpr int kBodyLink = 0;
 // The IR sensor sits on the front face of the body, this far ahead of its centre.

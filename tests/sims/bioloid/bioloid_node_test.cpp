@@ -16,8 +16,10 @@ namespace {
 std::string robotGraph(const std::string& robot_params, const std::string& dof_params = "{}") {
   return R"({"skygraph": 1, "nodes": [
     {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1, "max_time": 0.5}},
-    {"id": "robot", "type": "Bioloid", "params": )" + robot_params + R"(},
-    {"id": "dof", "type": "BioloidDoF", "params": )" + dof_params + R"(}],
+    {"id": "robot", "type": "Bioloid", "params": )" +
+         robot_params + R"(},
+    {"id": "dof", "type": "BioloidDoF", "params": )" +
+         dof_params + R"(}],
   "links": [
     {"from": "loop.episode_start", "to": "robot.episode_start"},
     {"from": "loop.control_step", "to": "robot.control_step"},
@@ -48,7 +50,7 @@ TEST(BioloidNode, RunsInSimulationAndPublishesItsSensors) {
   EXPECT_NEAR(v->get(), 0.0, 0.5);
   const auto* qn = static_cast<OutPort<Eigen::VectorXd>*>(r.graph->findPort("dof.joint_angles"));
   ASSERT_EQ(qn->get().size(), 5);
-  EXPECT_NEAR(qn->get()[0], q->get()[0], 1e-12);  // q1 represents {q1, q2}
+  EXPECT_NEAR(qn->get()[0], q->get()[0], 1e-12);   // q1 represents {q1, q2}
   EXPECT_NEAR(qn->get()[4], q->get()[14], 1e-12);  // q15 represents {q15, q16}
 }
 
@@ -68,7 +70,8 @@ TEST(BioloidNode, RefusesBadStartAnglesAndRanges) {
   EXPECT_NE(p.find("start_angles"), std::string::npos) << p;
   EXPECT_NE(p.find("18"), std::string::npos) << p;
   // q1 = 0 is outside [-45, -20] degrees.
-  p = loadProblems(robotGraph(R"({"start_angles": [0, 0.35, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]})"));
+  p = loadProblems(
+      robotGraph(R"({"start_angles": [0, 0.35, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]})"));
   EXPECT_NE(p.find("q1 "), std::string::npos) << p;
   p = loadProblems(robotGraph(R"({"wall_distance": 2.0, "ir_range": 1.5})"));
   EXPECT_NE(p.find("ir_range"), std::string::npos) << p;

@@ -32,8 +32,9 @@ EpisodeResult run(double speed, double touch_time) {
   reg.add<TestApproach>();
   const std::string text = R"({"skygraph": 1, "nodes": [
     {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1}},
-    {"id": "robot", "type": "TestApproach", "params": {"speed": )" + std::to_string(speed) +
-                           R"(, "touch_time": )" + std::to_string(touch_time) + R"(}},
+    {"id": "robot", "type": "TestApproach", "params": {"speed": )" +
+                           std::to_string(speed) + R"(, "touch_time": )" +
+                           std::to_string(touch_time) + R"(}},
     {"id": "task", "type": "BioloidTask"}],
   "links": [
     {"from": "loop.episode_start", "to": "task.episode_start"},

@@ -11,7 +11,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::VectorXd startPose() { return BioloidNode::startPose(); }
+Eigen::VectorXd startPose() {
+  return BioloidNode::startPose();
+}
 
 TEST(SpiderModel, TotalMassIsTheSumOfItsParts) {
   SpiderModel model;
@@ -139,26 +141,27 @@ TEST(SpiderModel, IrDistanceIsTheDistanceToTheWallAlongTheSensorAxis) {
   // Level and facing the wall: the wall's x less the sensor's, 0.08 ahead of the body centre.
   EXPECT_NEAR(model.irDistance(), 1.0 - 0.2 - kSensorForward, 1e-9);
   // Turned by 30 degrees about z: the same depth over cos 30.
-  Eigen::Isometry3d turned = Eigen::Translation3d(0.1, 0, 0.2) *
-                             Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitZ());
+  Eigen::Isometry3d turned =
+      Eigen::Translation3d(0.1, 0, 0.2) * Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitZ());
   model.reset(startPose(), turned);
   const double sensor_x = 0.1 + kSensorForward * std::cos(kPi / 6);
   EXPECT_NEAR(model.irDistance(), (1.0 - sensor_x) / std::cos(kPi / 6), 1e-9);
   EXPECT_NEAR(model.irPosition().x(), sensor_x, 1e-9);
   // Pitched nose-down by 20 degrees: the axis's x component is cos 20.
-  Eigen::Isometry3d pitched = Eigen::Translation3d(0, 0, 0.3) *
-                              Eigen::AngleAxisd(kPi / 9, Eigen::Vector3d::UnitY());
+  Eigen::Isometry3d pitched =
+      Eigen::Translation3d(0, 0, 0.3) * Eigen::AngleAxisd(kPi / 9, Eigen::Vector3d::UnitY());
   model.reset(startPose(), pitched);
   EXPECT_NEAR(model.irDistance(), (1.0 - kSensorForward * std::cos(kPi / 9)) / std::cos(kPi / 9),
               1e-9);
   // Far away the reading clips at the range; looking away it reads the range too.
   model.reset(startPose(), Eigen::Isometry3d(Eigen::Translation3d(-1.0, 0, 0.2)));
   EXPECT_DOUBLE_EQ(model.irDistance(), 1.5);
-  model.reset(startPose(), Eigen::Translation3d(0, 0, 0.2) *
-                               Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
+  model.reset(startPose(),
+              Eigen::Translation3d(0, 0, 0.2) * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
   EXPECT_DOUBLE_EQ(model.irDistance(), 1.5);
   // Closer than its minimum it reads the minimum.
-  model.reset(startPose(), Eigen::Isometry3d(Eigen::Translation3d(1.0 - kSensorForward - 0.005, 0, 0.2)));
+  model.reset(startPose(),
+              Eigen::Isometry3d(Eigen::Translation3d(1.0 - kSensorForward - 0.005, 0, 0.2)));
   EXPECT_DOUBLE_EQ(model.irDistance(), 0.02);
 }
 

@@ -1,7 +1,6 @@
 // The King Spider as the renderer draws it: its body and legs where the camera looks, the wall
 // ahead of it when the camera looks that way.
 #include <gtest/gtest.h>
-
 #include <png.h>
 
 #include <filesystem>
@@ -30,11 +29,15 @@ int count(const render::Image& img, int x0, int x1, int y0, int y1, F is) {
 // The body is blue-gray (0.55, 0.6, 0.7): bluer than the neutral ground and sky haze. The leg
 // servos are near-black (0.3, 0.3, 0.32), darker than any lit ground tile. The wall is warm
 // (0.85, 0.75, 0.6): redder than anything else in the scene.
-bool bodyColour(const uint8_t* p) { return p[2] - p[0] >= 18 && p[0] + p[1] + p[2] < 480; }
+bool bodyColour(const uint8_t* p) {
+  return p[2] - p[0] >= 18 && p[0] + p[1] + p[2] < 480;
+}
 bool servoColour(const uint8_t* p) {
   return std::abs(p[2] - p[0]) < 16 && p[0] + p[1] + p[2] < 200;
 }
-bool wallColour(const uint8_t* p) { return p[0] - p[2] >= 30; }
+bool wallColour(const uint8_t* p) {
+  return p[0] - p[2] >= 30;
+}
 
 render::Scene spiderScene(const bioloid::SpiderModel& model) {
   render::Scene scene;
@@ -104,9 +107,10 @@ render::Image readPng(const std::filesystem::path& path) {
 // 1 s episode, with the spider in every frame.
 TEST(SpiderRender, SkygraphRunRendersTheCrawlingGraphAsAContactSheet) {
   const std::filesystem::path dir = test::freshDir("bioloid-render");
-  const auto r = test::runCli({"render", (test::sourceDir() / "graphs/bioloid/crawl_dcob.json").string(),
-                               "--set", "max_time=1", "--fps", "3", "--sheet-from", "0",
-                               "--sheet-frames", "4", "--frames", dir.string()});
+  const auto r =
+      test::runCli({"render", (test::sourceDir() / "graphs/bioloid/crawl_dcob.json").string(),
+                    "--set", "max_time=1", "--fps", "3", "--sheet-from", "0", "--sheet-frames", "4",
+                    "--frames", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   for (int k = 0; k < 4; ++k) {
     char name[32];
