@@ -64,7 +64,7 @@ class BioloidNode final : public Module, public render::SceneSource {
                              "stepper",
                              "exact",
                              "ODE's solver: \"exact\" (dWorldStep) or \"quick\" (dWorldQuickStep, "
-                             "solver_iterations per 1 ms step).",
+                             "solver_iterations per 2 ms step).",
                              {.choices = {"exact", "quick"}}};
   Param<int> solver_iterations{
       this, "solver_iterations", 20, "Iterations of ODE's quick stepper per step.", {.min = 1}};
