@@ -62,6 +62,7 @@ include_directories(${CMAKE_SOURCE_DIR})
 add_subdirectory(engine)
 add_subdirectory(sims)
 add_subdirectory(nodes)
+add_subdirectory(drivers)
 # The headless CLI composes every node and simulator; it needs no Qt, so it builds without the app.
 add_subdirectory(app/cli)
 

@@ -27,6 +27,11 @@ endif()
 skygraph_test_suite(nodes_tests ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*.cpp)
 skygraph_test_suite(sims_tests ${CMAKE_CURRENT_SOURCE_DIR}/sims/*.cpp)
 skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
+# The servo bus against its simulator on a pty, in-process and as child processes.
+skygraph_test_suite(drivers_tests ${CMAKE_CURRENT_SOURCE_DIR}/drivers/*.cpp)
+target_link_libraries(drivers_tests PRIVATE skygraph_busim)
+target_compile_definitions(drivers_tests PRIVATE SKYGRAPH_BUSIM_BINARY="$<TARGET_FILE:skygraph-busim>")
+add_dependencies(drivers_tests skygraph-busim)
 
 # MPI sweeps under mpirun: only where the build has MPI and mpirun is found.
 if(SKYGRAPH_MPI AND MPIEXEC_EXECUTABLE)
