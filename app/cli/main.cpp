@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/bus_command.h"
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_report.h"
@@ -77,6 +78,13 @@ const char* kUsage =
     "      (*.sweep.json) is checked with every graph it names.\n"
     "  skygraph-run nodes [--json]\n"
     "      Lists the node types with their ports and parameters.\n"
+    "  skygraph-run bus scan --port PORT [--baud B] [--timeout MS] [--ids FIRST-LAST]\n"
+    "  skygraph-run bus torque off --port PORT [--baud B]\n"
+    "      The Dynamixel servo bus of a real robot (a USB2Dynamixel's /dev/ttyUSB0) or of\n"
+    "      skygraph-busim: scan pings ids FIRST-LAST (default 0-253), MS ms each (default\n"
+    "      20), and lists each one found with its position, speed, load, voltage and\n"
+    "      temperature (an AX-S1 with its IR readings); torque off sends torque off to every\n"
+    "      servo. B: 57600 to 1000000 (default 1000000). Both leave the torque off.\n"
     "  skygraph-run worker\n"
     "      What a sweep runs its runs in: reads runs from stdin, answers their exit codes.\n"
     "  skygraph-run --version | --help\n"
@@ -434,6 +442,11 @@ int main(int argc, char** argv) {
     if (auto e = parseArgs(rest, {}, args); !e.empty()) return usage(e);
     if (args.positional.size() != 1) return usage("summarize needs exactly one sweep DIR");
     return summarizeSweep(args.positional[0], std::cout, std::cerr);
+  }
+  if (cmd == "bus") {
+    BusArgs b;
+    if (auto e = parseBusArgs(rest, b); !e.empty()) return usage(e);
+    return runBus(b, std::cout, std::cerr);
   }
   if (cmd == "report") {
     if (auto e = parseArgs(rest, {"--out"}, args); !e.empty()) return usage(e);

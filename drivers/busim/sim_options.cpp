@@ -127,6 +127,8 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
       f.mute_after = n;
     }
   }
+  if (o.ids.empty())
+    for (int id = 1; id <= 18; ++id) o.ids.push_back(id);
   for (int id : o.ids)
     if (id == o.sensor_id)
       return "servo id " + std::to_string(id) + " is also the sensor's id (--sensor-id)";
