@@ -37,3 +37,6 @@ endif()
 
 add_executable(bench_models bench_models.cpp)
 target_link_libraries(bench_models PRIVATE skygraph_nodes)
+
+add_executable(bench_bioloid bench_bioloid.cpp)
+target_link_libraries(bench_bioloid PRIVATE skygraph_busim)

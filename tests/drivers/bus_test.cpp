@@ -26,7 +26,7 @@ std::vector<std::uint8_t> spiderIds() {
   return ids;
 }
 
-TEST(Bus, ScanFindsTheSpiderAndTheSensor) {
+TEST(DynamixelBus, ScanFindsTheSpiderAndTheSensor) {
   RunningSim s;
   Bus bus(s.path(), 1000000, fastBus());
   std::vector<std::uint8_t> expected = spiderIds();
@@ -42,7 +42,7 @@ TEST(Bus, ScanFindsTheSpiderAndTheSensor) {
   EXPECT_EQ(bus.readWord(100, axs1::kModel), axs1::kModelNumber);
 }
 
-TEST(Bus, SyncWriteOfEighteenGoalsThenReadBack) {
+TEST(DynamixelBus, SyncWriteOfEighteenGoalsThenReadBack) {
   RunningSim s;
   BusOptions o = fastBus();
   o.max_speed = 11.0;
@@ -70,7 +70,7 @@ TEST(Bus, SyncWriteOfEighteenGoalsThenReadBack) {
   EXPECT_EQ(bus.readWord(3, ax12::kMovingSpeed), movingSpeedFromRadPerSec(11.0));
 }
 
-TEST(Bus, TargetsOutsideTheJointLimitsAreClampedWithAWarning) {
+TEST(DynamixelBus, TargetsOutsideTheJointLimitsAreClampedWithAWarning) {
   RunningSim s;
   BusOptions o = fastBus();
   o.limits = kingSpiderLimits();
@@ -88,7 +88,7 @@ TEST(Bus, TargetsOutsideTheJointLimitsAreClampedWithAWarning) {
   EXPECT_EQ(bus.readWord(13, ax12::kMovingSpeed), movingSpeedFromRadPerSec(2.0));
 }
 
-TEST(Bus, StateAndIrReads) {
+TEST(DynamixelBus, StateAndIrReads) {
   busim::SimOptions so;
   so.ir = {0.1, 0.2, 0.4};
   RunningSim s(so);
@@ -106,7 +106,7 @@ TEST(Bus, StateAndIrReads) {
   EXPECT_NEAR(distanceFromIrReading(ir.center), 0.2, 0.01);
 }
 
-TEST(Bus, RegWriteWaitsForAction) {
+TEST(DynamixelBus, RegWriteWaitsForAction) {
   RunningSim s;
   Bus bus(s.path(), 1000000, fastBus());
   bus.request(regWrite(4, ax12::kGoalPosition.address, {0x00, 0x03}), 4, 0);
@@ -124,7 +124,7 @@ TEST(Bus, RegWriteWaitsForAction) {
   }
 }
 
-TEST(Bus, ResetRestoresTheFactoryTable) {
+TEST(DynamixelBus, ResetRestoresTheFactoryTable) {
   RunningSim s;
   Bus bus(s.path(), 1000000, fastBus());
   bus.write(6, ax12::kCwAngleLimit.address, {0x00, 0x01});
@@ -133,7 +133,7 @@ TEST(Bus, ResetRestoresTheFactoryTable) {
   EXPECT_EQ(bus.readWord(6, ax12::kCwAngleLimit), 0);
 }
 
-TEST(Bus, ErrorsTheServoReportsAreNamed) {
+TEST(DynamixelBus, ErrorsTheServoReportsAreNamed) {
   RunningSim s;
   Bus bus(s.path(), 1000000, fastBus());
   // A goal past the servo's own CCW angle limit.

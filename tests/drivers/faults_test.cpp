@@ -32,7 +32,7 @@ BusError readError(Bus& bus, std::uint8_t id, double& ms) {
   return BusError(BusError::Kind::kPort, -1, "no error");
 }
 
-TEST(Faults, AMissingServoGivesNoAnswer) {
+TEST(BusFaults, AMissingServoGivesNoAnswer) {
   busim::Faults f;
   f.missing = {5};
   RunningSim s(withFaults(f));
@@ -50,7 +50,7 @@ TEST(Faults, AMissingServoGivesNoAnswer) {
   EXPECT_EQ(bus.readWord(6, ax12::kModel), 12);  // the others still answer
 }
 
-TEST(Faults, EveryReplyWithABadChecksum) {
+TEST(BusFaults, EveryReplyWithABadChecksum) {
   busim::Faults f;
   f.checksum_every = 1;
   RunningSim s(withFaults(f));
@@ -63,7 +63,7 @@ TEST(Faults, EveryReplyWithABadChecksum) {
   EXPECT_LT(ms, 200);
 }
 
-TEST(Faults, ARetryGetsOverAnOccasionalBadChecksum) {
+TEST(BusFaults, ARetryGetsOverAnOccasionalBadChecksum) {
   busim::Faults f;
   f.checksum_every = 2;
   RunningSim s(withFaults(f));
@@ -76,7 +76,7 @@ TEST(Faults, ARetryGetsOverAnOccasionalBadChecksum) {
   EXPECT_EQ(w[0], "servo 3: its reply has a bad checksum; it answered on try 2");
 }
 
-TEST(Faults, LateRepliesWithinTheTimeoutAreTaken) {
+TEST(BusFaults, LateRepliesWithinTheTimeoutAreTaken) {
   busim::Faults f;
   f.late_ms = 5;
   RunningSim s(withFaults(f));
@@ -87,7 +87,7 @@ TEST(Faults, LateRepliesWithinTheTimeoutAreTaken) {
   EXPECT_EQ(bus.stats().retries, 0u);
 }
 
-TEST(Faults, LateRepliesPastTheTimeoutAreNoAnswer) {
+TEST(BusFaults, LateRepliesPastTheTimeoutAreNoAnswer) {
   busim::Faults f;
   f.late_ms = 300;
   RunningSim s(withFaults(f));
@@ -99,7 +99,7 @@ TEST(Faults, LateRepliesPastTheTimeoutAreNoAnswer) {
   EXPECT_LT(ms, 400);
 }
 
-TEST(Faults, OverloadIsAnAlarmNamingTheServo) {
+TEST(BusFaults, OverloadIsAnAlarmNamingTheServo) {
   busim::Faults f;
   f.overload_id = 4;
   RunningSim s(withFaults(f));
@@ -117,7 +117,7 @@ TEST(Faults, OverloadIsAnAlarmNamingTheServo) {
   EXPECT_EQ(bus.readState(5).error, 0);
 }
 
-TEST(Faults, OverheatingIsAnAlarmNamingTheServo) {
+TEST(BusFaults, OverheatingIsAnAlarmNamingTheServo) {
   busim::Faults f;
   f.overheat_id = 11;
   RunningSim s(withFaults(f));
@@ -130,7 +130,7 @@ TEST(Faults, OverheatingIsAnAlarmNamingTheServo) {
   EXPECT_LT(ms, 100);
 }
 
-TEST(Faults, AReplyCutShort) {
+TEST(BusFaults, AReplyCutShort) {
   busim::Faults f;
   f.cut_short_id = 6;
   RunningSim s(withFaults(f));
@@ -143,7 +143,7 @@ TEST(Faults, AReplyCutShort) {
   EXPECT_LT(ms, 500);
 }
 
-TEST(Faults, AWrongBaudRateGivesNoAnswer) {
+TEST(BusFaults, AWrongBaudRateGivesNoAnswer) {
   busim::SimOptions o;
   o.baud = 57600;
   RunningSim s(o);
@@ -161,7 +161,7 @@ TEST(Faults, AWrongBaudRateGivesNoAnswer) {
   EXPECT_EQ(s.sim.stats().packets, 0u);
 }
 
-TEST(Faults, TheRightBaudAfterAWrongOne) {
+TEST(BusFaults, TheRightBaudAfterAWrongOne) {
   busim::SimOptions o;
   o.baud = 57600;
   RunningSim s(o);

@@ -36,7 +36,7 @@ void torqueOnAll(Bus& bus) {
   for (int id = 1; id <= 18; ++id) bus.setTorque(static_cast<std::uint8_t>(id), true);
 }
 
-TEST(Safety, TorqueIsOffAfterTheBusIsDestroyed) {
+TEST(BusSafety, TorqueIsOffAfterTheBusIsDestroyed) {
   RunningSim s;
   {
     Bus bus(s.path(), 1000000, fastBus());
@@ -50,7 +50,7 @@ TEST(Safety, TorqueIsOffAfterTheBusIsDestroyed) {
   for (std::size_t i = 18; i < 36; ++i) EXPECT_FALSE(writes[i].on);
 }
 
-TEST(Safety, TorqueGoesOffWhenTheBusStopsAnswering) {
+TEST(BusSafety, TorqueGoesOffWhenTheBusStopsAnswering) {
   RunningSim s;
   Bus bus(s.path(), 1000000, fastBus());
   torqueOnAll(bus);
@@ -79,7 +79,7 @@ TEST(Safety, TorqueGoesOffWhenTheBusStopsAnswering) {
   }
 }
 
-TEST(Safety, TheMuteAfterOptionStopsTheBusToo) {
+TEST(BusSafety, TheMuteAfterOptionStopsTheBusToo) {
   busim::SimOptions o;
   o.faults.mute_after = 18;  // the 18 torque writes are answered, nothing after them
   RunningSim s(o);
@@ -134,28 +134,28 @@ int holdTorqueAndDie(RunningSim& s, Death how) {
   return status;
 }
 
-TEST(Safety, TorqueIsOffAfterSigterm) {
+TEST(BusSafety, TorqueIsOffAfterSigterm) {
   RunningSim s;
   const int status = holdTorqueAndDie(s, Death::kTerm);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
   EXPECT_TRUE(allTorque(s.sim, false, 500));
 }
 
-TEST(Safety, TorqueIsOffAfterCtrlCAndTheRunsHandlerStillRuns) {
+TEST(BusSafety, TorqueIsOffAfterCtrlCAndTheRunsHandlerStillRuns) {
   RunningSim s;
   const int status = holdTorqueAndDie(s, Death::kInterruptThroughHandler);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << status;
   EXPECT_TRUE(allTorque(s.sim, false, 500));
 }
 
-TEST(Safety, TorqueIsOffAfterAbort) {
+TEST(BusSafety, TorqueIsOffAfterAbort) {
   RunningSim s;
   const int status = holdTorqueAndDie(s, Death::kAbort);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGABRT) << status;
   EXPECT_TRUE(allTorque(s.sim, false, 500));
 }
 
-TEST(Safety, TorqueIsOffAfterASegfault) {
+TEST(BusSafety, TorqueIsOffAfterASegfault) {
   RunningSim s;
   const int status = holdTorqueAndDie(s, Death::kSegfault);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGSEGV) << status;
