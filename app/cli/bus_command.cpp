@@ -103,8 +103,9 @@ std::string parseBusArgs(const std::vector<std::string>& args, BusArgs& out) {
   } else if (!words.empty() && words[0] == "torque") {
     return "bus torque takes 'off' (torque goes on when a graph sends its first goals)";
   } else {
-    return words.empty() ? "bus needs 'scan' or 'torque off'"
-                         : "bus needs 'scan' or 'torque off', not '" + escapeControl(words[0]) + "'";
+    return words.empty()
+               ? "bus needs 'scan' or 'torque off'"
+               : "bus needs 'scan' or 'torque off', not '" + escapeControl(words[0]) + "'";
   }
   if (out.port.empty()) return "bus needs --port PORT (the serial port, such as /dev/ttyUSB0)";
   return {};
@@ -136,8 +137,7 @@ int runBus(const BusArgs& a, std::ostream& out, std::ostream& err) {
     }
     out << a.port << " at " << a.baud << " baud: " << ids.size()
         << (ids.size() == 1 ? " device\n" : " devices\n");
-    out << row("id", "model", "pos", "angle/deg", "speed/(rad/s)", "load", "voltage",
-               "temperature")
+    out << row("id", "model", "pos", "angle/deg", "speed/(rad/s)", "load", "voltage", "temperature")
         << "\n";
     int failed = 0;
     for (std::uint8_t id : ids) {
@@ -152,8 +152,7 @@ int runBus(const BusArgs& a, std::ostream& out, std::ostream& err) {
           continue;
         }
         if (model != dx::ax12::kModelNumber)
-          out << "  (id " << int(id) << ": model number " << model
-              << ", read as an AX-12 below)\n";
+          out << "  (id " << int(id) << ": model number " << model << ", read as an AX-12 below)\n";
         const dx::ServoState s = bus->readState(id);
         out << stateLine(s) << "\n";
         if (s.error) out << "      " << dx::describeStatusError(id, s.error) << "\n";

@@ -42,7 +42,9 @@ bool touches(std::uint8_t address, std::size_t n, dx::Field f) {
 }
 
 // Present position .. moving: what the servo measures; a write there changes nothing.
-bool readOnly(int address) { return address >= 36 && address <= 46 && address != 44; }
+bool readOnly(int address) {
+  return address >= 36 && address <= 46 && address != 44;
+}
 
 }  // namespace
 
@@ -126,7 +128,8 @@ void BusSimulator::refresh(Device& d) {
       static_cast<std::uint8_t>(std::clamp(static_cast<int>(r.voltage * 10 + 0.5), 0, 255));
   t[ax12::kPresentTemperature.address] =
       static_cast<std::uint8_t>(std::clamp(static_cast<int>(r.temperature + 0.5), 0, 255));
-  const bool moving = std::abs(getWord(t, ax12::kGoalPosition) - getWord(t, ax12::kPresentPosition)) > 1;
+  const bool moving =
+      std::abs(getWord(t, ax12::kGoalPosition) - getWord(t, ax12::kPresentPosition)) > 1;
   t[ax12::kMoving.address] = moving ? 1 : 0;
 }
 
@@ -172,8 +175,8 @@ std::uint8_t BusSimulator::writeTable(Device& d, std::uint8_t address, const dx:
   if (touches(address, data.size(), ax12::kGoalPosition) ||
       touches(address, data.size(), ax12::kMovingSpeed)) {
     const int goal = getWord(d.table, ax12::kGoalPosition);
-    if (goal < getWord(d.table, ax12::kCwAngleLimit) || goal > getWord(d.table, ax12::kCcwAngleLimit) ||
-        goal > ax12::kPositionMax) {
+    if (goal < getWord(d.table, ax12::kCwAngleLimit) ||
+        goal > getWord(d.table, ax12::kCcwAngleLimit) || goal > ax12::kPositionMax) {
       error |= dx::kAngleLimitError;  // the servo keeps its previous goal
       for (int a = ax12::kGoalPosition.address; a < ax12::kGoalPosition.address + 2; ++a)
         d.table[a] = before[a];
@@ -248,8 +251,9 @@ void BusSimulator::handle(const dx::Packet& p) {
       }
       for (std::size_t at = 2; at < q.size(); at += len + 1)
         if (Device* d = find(q[at]))
-          writeTable(*d, q[0], dx::Bytes(q.begin() + static_cast<long>(at) + 1,
-                                         q.begin() + static_cast<long>(at + 1 + len)));
+          writeTable(*d, q[0],
+                     dx::Bytes(q.begin() + static_cast<long>(at) + 1,
+                               q.begin() + static_cast<long>(at + 1 + len)));
     } else if (instr == I::kWriteData && q.size() >= 2) {
       for (auto& [id, d] : devices_) writeTable(d, q[0], dx::Bytes(q.begin() + 1, q.end()));
     } else if (instr == I::kAction) {

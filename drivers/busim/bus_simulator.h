@@ -33,7 +33,7 @@ struct SimOptions {
   int sensor_id = 100;   // the AX-S1; -1: none
   int baud = 1000000;    // bytes at another line rate are garbage to the simulated servos
   Faults faults;
-  IrDistances ir;        // the first-order backend's fixed distances
+  IrDistances ir;  // the first-order backend's fixed distances
 };
 
 struct TorqueWrite {

@@ -119,9 +119,9 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
       f.late_ms = static_cast<int>(n);
     } else if (name == "--overload" || name == "--overheat" || name == "--cut-short") {
       if (!parseInt(v, 0, max_id, n)) return bad("an id from 0 to 253");
-      (name == "--overload" ? f.overload_id : name == "--overheat" ? f.overheat_id
-                                                                  : f.cut_short_id) =
-          static_cast<int>(n);
+      (name == "--overload"   ? f.overload_id
+       : name == "--overheat" ? f.overheat_id
+                              : f.cut_short_id) = static_cast<int>(n);
     } else if (name == "--mute-after") {
       if (!parseInt(v, 0, 1L << 40, n)) return bad("a number of packets >= 0");
       f.mute_after = n;

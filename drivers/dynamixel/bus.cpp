@@ -10,16 +10,20 @@ namespace skygraph::dynamixel {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-std::string servo(int id) { return "servo " + std::to_string(id); }
+std::string servo(int id) {
+  return "servo " + std::to_string(id);
+}
 
-int word(const Bytes& b, std::size_t at) { return b[at] | (b[at + 1] << 8); }
+int word(const Bytes& b, std::size_t at) {
+  return b[at] | (b[at + 1] << 8);
+}
 }  // namespace
 
 Bus::Bus(const std::string& port, int baud, BusOptions options)
     : port_(port, baud), options_(std::move(options)) {
   if (!guardFd(port_.fd()))
-    warnings_.push_back("more than " + std::to_string(kMaxGuardedFds) + " buses are open: " +
-                        port + " gets no torque off on signals");
+    warnings_.push_back("more than " + std::to_string(kMaxGuardedFds) + " buses are open: " + port +
+                        " gets no torque off on signals");
 }
 
 Bus::~Bus() {
@@ -40,8 +44,7 @@ void Bus::send(const Bytes& packet) {
   stats_.bytes_sent += packet.size();
 }
 
-Bus::Outcome Bus::awaitReply(std::uint8_t id, int timeout_ms, Packet& reply,
-                             std::string& problem) {
+Bus::Outcome Bus::awaitReply(std::uint8_t id, int timeout_ms, Packet& reply, std::string& problem) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   int stray = -1;
   std::string garbage;
@@ -67,8 +70,7 @@ Bus::Outcome Bus::awaitReply(std::uint8_t id, int timeout_ms, Packet& reply,
       }
       if (d.kind == Dropped::Kind::kGarbage) garbage = describe(d);
     }
-    const auto left =
-        std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) break;
     std::size_t n = 0;
     try {
@@ -81,8 +83,8 @@ Bus::Outcome Bus::awaitReply(std::uint8_t id, int timeout_ms, Packet& reply,
   }
   if (const auto part = parser_.partial(); part && part->id == id) {
     problem = servo(id) + ": its reply was cut short (" + std::to_string(part->have) + " of " +
-              (part->need ? std::to_string(part->need) : std::string("at least 6")) +
-              " bytes in " + std::to_string(timeout_ms) + " ms)";
+              (part->need ? std::to_string(part->need) : std::string("at least 6")) + " bytes in " +
+              std::to_string(timeout_ms) + " ms)";
     return Outcome::kBroken;
   }
   problem = "no answer from " + servo(id) + " within " + std::to_string(timeout_ms) + " ms";
@@ -110,8 +112,9 @@ void Bus::failed(const BusError& e) {
 Packet Bus::request(const Bytes& packet, std::uint8_t id, std::size_t params) {
   if (stopped_)
     throw BusError(BusError::Kind::kStopped, id,
-                   port_.path() + ": the bus stopped answering earlier and torque was sent off; "
-                                  "open it again to go on");
+                   port_.path() +
+                       ": the bus stopped answering earlier and torque was sent off; "
+                       "open it again to go on");
   ++stats_.requests;
   std::string problem;
   BusError::Kind kind = BusError::Kind::kNoAnswer;
@@ -148,8 +151,7 @@ Packet Bus::request(const Bytes& packet, std::uint8_t id, std::size_t params) {
   }
   failed(BusError(kind, id,
                   problem + " (" + std::to_string(tries) + (tries == 1 ? " try" : " tries") +
-                      " on " + port_.path() + " at " + std::to_string(port_.baud()) +
-                      " baud)"));
+                      " on " + port_.path() + " at " + std::to_string(port_.baud()) + " baud)"));
   return {};
 }
 
@@ -218,7 +220,9 @@ void Bus::write(std::uint8_t id, std::uint8_t address, const Bytes& data) {
   request(writeData(id, address, data), id, 0);
 }
 
-int Bus::readWord(std::uint8_t id, Field f) { return word(read(id, f.address, 2), 0); }
+int Bus::readWord(std::uint8_t id, Field f) {
+  return word(read(id, f.address, 2), 0);
+}
 
 std::vector<std::string> Bus::syncWriteGoals(const std::vector<Goal>& goals) {
   std::vector<std::string> warnings;

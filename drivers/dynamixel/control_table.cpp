@@ -23,7 +23,8 @@ int directionBitFromSigned(double steps) {
 }  // namespace
 
 int positionFromRadians(double rad, bool* clamped) {
-  const double steps = ax12::kPositionCentre + rad * 180.0 / std::numbers::pi / ax12::kDegreesPerStep;
+  const double steps =
+      ax12::kPositionCentre + rad * 180.0 / std::numbers::pi / ax12::kDegreesPerStep;
   // NaN fails both comparisons and is clamped (to the centre) too.
   const bool out = !(steps > -0.5 && steps < ax12::kPositionMax + 0.5);
   if (clamped) *clamped = out;
@@ -56,7 +57,9 @@ int presentSpeedFromRadPerSec(double rad_per_s) {
   return directionBitFromSigned(rad_per_s / kRadPerSecPerStep);
 }
 
-double loadFromPresentLoad(int value) { return signedFromDirectionBit(value) / 1023.0; }
+double loadFromPresentLoad(int value) {
+  return signedFromDirectionBit(value) / 1023.0;
+}
 
 int presentLoadFromLoad(double fraction) {
   return directionBitFromSigned(std::clamp(fraction, -1.0, 1.0) * 1023.0);

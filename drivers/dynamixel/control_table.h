@@ -89,7 +89,9 @@ int presentSpeedFromRadPerSec(double rad_per_s);
 double loadFromPresentLoad(int value);
 int presentLoadFromLoad(double fraction);
 // Present voltage is ten times the volts.
-inline double voltsFromPresentVoltage(int value) { return value / 10.0; }
+inline double voltsFromPresentVoltage(int value) {
+  return value / 10.0;
+}
 
 // The AX-S1's IR reading is a brightness, not a distance. This driver and the simulator share
 // one stated model, reading = 255 * (kIrSaturationDistance / d)^2 clamped to 0..255, so that

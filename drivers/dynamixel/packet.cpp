@@ -30,7 +30,9 @@ Bytes encodePacket(std::uint8_t id, std::uint8_t code, const Bytes& params) {
 }
 
 namespace {
-std::uint8_t op(Instruction i) { return static_cast<std::uint8_t>(i); }
+std::uint8_t op(Instruction i) {
+  return static_cast<std::uint8_t>(i);
+}
 
 Bytes withAddress(std::uint8_t address, const Bytes& data) {
   Bytes params(data.size() + 1);
@@ -40,7 +42,9 @@ Bytes withAddress(std::uint8_t address, const Bytes& data) {
 }
 }  // namespace
 
-Bytes ping(std::uint8_t id) { return encodePacket(id, op(Instruction::kPing), {}); }
+Bytes ping(std::uint8_t id) {
+  return encodePacket(id, op(Instruction::kPing), {});
+}
 
 Bytes readData(std::uint8_t id, std::uint8_t address, std::uint8_t count) {
   return encodePacket(id, op(Instruction::kReadData), {address, count});
@@ -54,9 +58,13 @@ Bytes regWrite(std::uint8_t id, std::uint8_t address, const Bytes& data) {
   return encodePacket(id, op(Instruction::kRegWrite), withAddress(address, data));
 }
 
-Bytes action(std::uint8_t id) { return encodePacket(id, op(Instruction::kAction), {}); }
+Bytes action(std::uint8_t id) {
+  return encodePacket(id, op(Instruction::kAction), {});
+}
 
-Bytes reset(std::uint8_t id) { return encodePacket(id, op(Instruction::kReset), {}); }
+Bytes reset(std::uint8_t id) {
+  return encodePacket(id, op(Instruction::kReset), {});
+}
 
 Bytes syncWrite(std::uint8_t address, std::uint8_t data_length,
                 const std::vector<SyncWriteEntry>& entries) {

@@ -72,7 +72,9 @@ struct Dropped {
 
 std::string describe(const Dropped& d);
 std::string hex(const std::uint8_t* data, std::size_t count);
-inline std::string hex(const Bytes& b) { return hex(b.data(), b.size()); }
+inline std::string hex(const Bytes& b) {
+  return hex(b.data(), b.size());
+}
 
 // Finds packets in a byte stream: skips to the next 0xFF 0xFF, rejects bad lengths and bad
 // checksums and starts again one byte after the rejected header, so a good packet that a

@@ -13,7 +13,10 @@
 namespace skygraph::dynamixel {
 
 namespace {
-std::string why() { return std::strerror(errno); }
+std::string why() {
+  return std::strerror(errno);
+}
+const char* const kHungUp = "the line hung up (adapter unplugged or simulator ended)";
 }  // namespace
 
 SerialPort::SerialPort(const std::string& path, int baud) : path_(path), baud_(baud) {
@@ -71,6 +74,7 @@ void SerialPort::write(const Bytes& b, int timeout_ms) {
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EIO) throw SerialError("serial port " + path_ + ": " + kHungUp);
     if (n < 0 && errno != EAGAIN)
       throw SerialError("serial port " + path_ + ": write failed: " + why());
     pollfd p{fd_, POLLOUT, 0};
@@ -89,17 +93,18 @@ std::size_t SerialPort::read(std::uint8_t* buf, std::size_t max, int timeout_ms)
   while (r < 0 && errno == EINTR);
   if (r < 0) throw SerialError("serial port " + path_ + ": " + why());
   if (r == 0) return 0;
+  if (p.revents & POLLHUP) throw SerialError("serial port " + path_ + ": " + kHungUp);
   if (p.revents & (POLLERR | POLLNVAL))
     throw SerialError("serial port " + path_ + ": the device reports an error");
   const ssize_t n = ::read(fd_, buf, max);
   if (n > 0) return static_cast<std::size_t>(n);
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
-  if (n == 0 || errno == EIO)
-    throw SerialError("serial port " + path_ + ": the line hung up (adapter unplugged or "
-                      "simulator ended)");
+  if (n == 0 || errno == EIO) throw SerialError("serial port " + path_ + ": " + kHungUp);
   throw SerialError("serial port " + path_ + ": read failed: " + why());
 }
 
-void SerialPort::discardInput() { ::tcflush(fd_, TCIFLUSH); }
+void SerialPort::discardInput() {
+  ::tcflush(fd_, TCIFLUSH);
+}
 
 }  // namespace skygraph::dynamixel

@@ -58,7 +58,9 @@ void onSignal(int sig, siginfo_t* info, void* context) {
   ::raise(sig);
 }
 
-void atExit() { writeTorqueOffToAll(); }
+void atExit() {
+  writeTorqueOffToAll();
+}
 
 void installHandlers() {
   static bool exit_hook = false;

@@ -67,15 +67,19 @@ int main(int argc, char** argv) {
   const double wire_ms = (sent + received) * 10.0 / kBaud * 1000;
   std::printf("bench_bioloid: %d cycles at %d baud over %s\n", cycles, kBaud,
               sim.slavePath().c_str());
-  std::printf("  per cycle: 1 SYNC_WRITE (18 goals), 18 READ_DATA (present position), 1 READ_DATA (AX-S1 IR)\n");
-  std::printf("  time per cycle over the pty: median %.3f ms, 95th percentile %.3f ms, max %.3f ms\n",
-              pct(0.5), pct(0.95), sorted.back());
+  std::printf(
+      "  per cycle: 1 SYNC_WRITE (18 goals), 18 READ_DATA (present position), 1 READ_DATA (AX-S1 "
+      "IR)\n");
+  std::printf(
+      "  time per cycle over the pty: median %.3f ms, 95th percentile %.3f ms, max %.3f ms\n",
+      pct(0.5), pct(0.95), sorted.back());
   std::printf("  bytes on the wire per cycle: %zu sent, %zu received, %zu in all\n", sent, received,
               sent + received);
-  std::printf("  the same bytes on a real %d baud line: %.2f ms (10 bits a byte), plus the 19\n"
-              "  replies' return delays: none at return delay time 0, 9.5 ms at the AX-12's\n"
-              "  factory 250 (2 us a unit)\n",
-              kBaud, wire_ms);
+  std::printf(
+      "  the same bytes on a real %d baud line: %.2f ms (10 bits a byte), plus the 19\n"
+      "  replies' return delays: none at return delay time 0, 9.5 ms at the AX-12's\n"
+      "  factory 250 (2 us a unit)\n",
+      kBaud, wire_ms);
   // Milliseconds of a 100 ms cycle are its per cent.
   std::printf("  the control cycle is 100 ms: the pty cycle takes %.2f%% of it (median)\n",
               pct(0.5));

@@ -65,8 +65,9 @@ TEST(BusCli, ScanListsServosTheSensorAndAlarms) {
   EXPECT_TRUE(contains(r.out, s.path() + " at 1000000 baud: 5 devices\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "   1  AX-12   512        0.0           0.00     0.0%   12.0 V"))
       << r.out;
-  EXPECT_TRUE(contains(r.out, "   3  AX-12   512        0.0           0.00     0.0%   12.0 V"
-                              "         80 C\n      servo 3 reports overheating"))
+  EXPECT_TRUE(contains(r.out,
+                       "   3  AX-12   512        0.0           0.00     0.0%   12.0 V"
+                       "         80 C\n      servo 3 reports overheating"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "   6  AX-S1  IR left 7, center 7, right 7")) << r.out;
   EXPECT_TRUE(contains(r.out, "torque is off on every servo")) << r.out;

@@ -78,7 +78,8 @@ TEST(DynamixelBus, TargetsOutsideTheJointLimitsAreClampedWithAWarning) {
   Bus bus(s.path(), 1000000, o);
   const auto w = bus.syncWriteGoals({{1, 0.0, 0}, {2, 30 * kDeg, 0}, {13, -0.5, 50.0}});
   ASSERT_EQ(w.size(), 2u);
-  EXPECT_EQ(w[0], "joint q1 (servo 1): target 0.0 deg clamped to -20.0 deg (limits -45.0 .. -20.0)");
+  EXPECT_EQ(w[0],
+            "joint q1 (servo 1): target 0.0 deg clamped to -20.0 deg (limits -45.0 .. -20.0)");
   EXPECT_TRUE(contains(w[1], "joint q13 (servo 13)")) << w[1];
   EXPECT_EQ(bus.stats().clamped_targets, 2u);
   EXPECT_EQ(bus.readWord(1, ax12::kGoalPosition), positionFromRadians(-20 * kDeg));

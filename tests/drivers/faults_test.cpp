@@ -44,8 +44,8 @@ TEST(BusFaults, AMissingServoGivesNoAnswer) {
   const BusError e = readError(bus, 5, ms);
   EXPECT_EQ(e.kind(), BusError::Kind::kNoAnswer);
   EXPECT_EQ(e.id(), 5);
-  EXPECT_EQ(std::string(e.what()), "no answer from servo 5 within 40 ms (3 tries on " + s.path() +
-                                       " at 1000000 baud)");
+  EXPECT_EQ(std::string(e.what()),
+            "no answer from servo 5 within 40 ms (3 tries on " + s.path() + " at 1000000 baud)");
   EXPECT_LT(ms, 500);
   EXPECT_EQ(bus.readWord(6, ax12::kModel), 12);  // the others still answer
 }
@@ -68,7 +68,7 @@ TEST(BusFaults, ARetryGetsOverAnOccasionalBadChecksum) {
   f.checksum_every = 2;
   RunningSim s(withFaults(f));
   Bus bus(s.path(), 1000000, fastBus());
-  EXPECT_TRUE(bus.ping(3, 20));                          // reply 1: good
+  EXPECT_TRUE(bus.ping(3, 20));                             // reply 1: good
   EXPECT_EQ(bus.readWord(3, ax12::kPresentPosition), 512);  // reply 2 bad, reply 3 good
   EXPECT_EQ(bus.stats().retries, 1u);
   const auto w = bus.takeWarnings();
@@ -168,6 +168,21 @@ TEST(BusFaults, TheRightBaudAfterAWrongOne) {
   { Bus wrong(s.path(), 1000000, fastBus()); }
   Bus right(s.path(), 57600, fastBus());
   EXPECT_TRUE(right.ping(1, 20));
+}
+
+TEST(BusFaults, TheSimulatorGoneIsAPortErrorNotAHang) {
+  auto s = std::make_unique<RunningSim>();
+  Stopwatch clock;
+  {
+    Bus bus(s->path(), 1000000, fastBus());
+    EXPECT_TRUE(bus.ping(1, 40));
+    s.reset();  // the other end of the line closes, as when an adapter is unplugged
+    double ms = 0;
+    const BusError e = readError(bus, 1, ms);
+    EXPECT_EQ(e.kind(), BusError::Kind::kPort);
+    EXPECT_TRUE(contains(e.what(), "the line hung up")) << e.what();
+  }  // and the bus's torque off on destruction fails quietly
+  EXPECT_LT(clock.ms(), 500);
 }
 
 }  // namespace

@@ -64,8 +64,9 @@ TEST(BusSafety, TorqueGoesOffWhenTheBusStopsAnswering) {
   } catch (const BusError& e) {
     EXPECT_EQ(e.kind(), BusError::Kind::kNoAnswer);
     EXPECT_TRUE(contains(e.what(), "no answer from servo 1"));
-    EXPECT_TRUE(contains(e.what(), "the bus stopped answering (3 requests in a row failed): "
-                                   "torque off was sent to all servos"))
+    EXPECT_TRUE(contains(e.what(),
+                         "the bus stopped answering (3 requests in a row failed): "
+                         "torque off was sent to all servos"))
         << e.what();
   }
   EXPECT_LT(clock.ms(), 900);
@@ -90,7 +91,9 @@ TEST(BusSafety, TheMuteAfterOptionStopsTheBusToo) {
   EXPECT_TRUE(allTorque(s.sim, false, 500));
 }
 
-void onChildInterrupt(int) { _exit(130); }
+void onChildInterrupt(int) {
+  _exit(130);
+}
 
 enum class Death { kTerm, kInterruptThroughHandler, kAbort, kSegfault };
 

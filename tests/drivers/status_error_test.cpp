@@ -30,7 +30,9 @@ TEST(StatusError, SeveralBitsAreListedLowestFirst) {
   EXPECT_EQ(statusErrorPhrases(0x7F).size(), 7u);
 }
 
-TEST(StatusError, NoBitNoMessage) { EXPECT_EQ(describeStatusError(1, 0), ""); }
+TEST(StatusError, NoBitNoMessage) {
+  EXPECT_EQ(describeStatusError(1, 0), "");
+}
 
 TEST(StatusError, ParsedFromARecordedStatusPacket) {
   // Servo 3 answers a ping with overload and overheating set: error byte 0x24.
