@@ -70,19 +70,22 @@ std::string parseBusArgs(const std::vector<std::string>& args, BusArgs& out) {
       words.push_back(a);
       continue;
     }
-    if (a != "--port" && a != "--baud" && a != "--timeout" && a != "--ids")
-      return "unknown option '" + escapeControl(a) + "' for bus";
-    if (i + 1 >= args.size()) return "option " + a + " needs a value";
-    const std::string& v = args[++i];
+    // --name=value or --name value, as the other commands take them.
+    const auto eq = a.find('=');
+    const std::string name = a.substr(0, eq);
+    if (name != "--port" && name != "--baud" && name != "--timeout" && name != "--ids")
+      return "unknown option '" + escapeControl(name) + "' for bus";
+    if (eq == std::string::npos && i + 1 >= args.size()) return "option " + a + " needs a value";
+    const std::string v = eq == std::string::npos ? args[++i] : a.substr(eq + 1);
     long n = 0;
-    if (a == "--port") {
+    if (name == "--port") {
       if (v.empty()) return "--port needs a serial port, such as /dev/ttyUSB0";
       out.port = v;
-    } else if (a == "--baud") {
+    } else if (name == "--baud") {
       if (!parseInt(v, dx::kMinBaud, dx::kMaxBaud, n))
         return "--baud needs a baud rate from 57600 to 1000000, not '" + escapeControl(v) + "'";
       out.baud = static_cast<int>(n);
-    } else if (a == "--timeout") {
+    } else if (name == "--timeout") {
       if (!parseInt(v, 1, 1000, n))
         return "--timeout needs milliseconds from 1 to 1000, not '" + escapeControl(v) + "'";
       out.timeout_ms = static_cast<int>(n);

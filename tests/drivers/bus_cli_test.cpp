@@ -18,6 +18,7 @@ TEST(BusCli, BadArgumentsAreRefusedWithTheUsage) {
       {{"bus", "spin", "--port", "/dev/x"}, "bus needs 'scan' or 'torque off', not 'spin'"},
       {{"bus", "scan"}, "bus needs --port PORT"},
       {{"bus", "scan", "--port"}, "option --port needs a value"},
+      {{"bus", "scan", "--port="}, "--port needs a serial port, such as /dev/ttyUSB0"},
       {{"bus", "scan", "--port", "/dev/x", "--baud", "9600"},
        "--baud needs a baud rate from 57600 to 1000000, not '9600'"},
       {{"bus", "scan", "--port", "/dev/x", "--baud", "1e6"},
@@ -84,7 +85,7 @@ TEST(BusCli, NoAnswerAtAWrongBaud) {
 
 TEST(BusCli, TorqueOffReachesEveryServo) {
   RunningSim s;
-  const auto r = runCli({"bus", "torque", "off", "--port", s.path()});
+  const auto r = runCli({"bus", "torque", "off", "--port=" + s.path(), "--baud=1000000"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "torque off sent to every servo on " + s.path() + " (broadcast, id 254)\n");
   test::Stopwatch clock;
