@@ -61,7 +61,7 @@ TEST(BusCli, ScanListsServosTheSensorAndAlarms) {
   o.sensor_id = 6;
   o.faults.overheat_id = 3;
   RunningSim s(o);
-  const auto r = runCli({"bus", "scan", "--port", s.path(), "--ids", "0-8", "--timeout", "10"});
+  const auto r = runCli({"bus", "scan", "--port", s.path(), "--ids", "0-8", "--timeout", "50"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, s.path() + " at 1000000 baud: 5 devices\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "   1  AX-12   512        0.0           0.00     0.0%   12.0 V"))

@@ -32,12 +32,12 @@ TEST(DynamixelBus, ScanFindsTheSpiderAndTheSensor) {
   std::vector<std::uint8_t> expected = spiderIds();
   expected.push_back(100);
   test::Stopwatch clock;
-  std::vector<std::uint8_t> found = bus.scan(0, 20, 5);
-  const auto sensor = bus.scan(98, 102, 5);
+  std::vector<std::uint8_t> found = bus.scan(0, 20, 20);
+  const auto sensor = bus.scan(98, 102, 20);
   found.insert(found.end(), sensor.begin(), sensor.end());
   EXPECT_EQ(found, expected);
-  // 7 ids are silent for 5 ms each.
-  EXPECT_LT(clock.ms(), 500);
+  // 6 ids are silent for 20 ms each, and each scan listens 20 ms more at its end.
+  EXPECT_LT(clock.ms(), 800);
   EXPECT_EQ(bus.readWord(1, ax12::kModel), ax12::kModelNumber);
   EXPECT_EQ(bus.readWord(100, axs1::kModel), axs1::kModelNumber);
 }

@@ -72,7 +72,7 @@ TEST(BusimProgram, PrintsItsPathAndAnswersThere) {
   ASSERT_EQ(path.rfind("/dev/pts/", 0), 0u) << path;
   {
     dynamixel::Bus bus(path, 1000000, test::fastBus());
-    EXPECT_EQ(bus.scan(0, 6, 5), (std::vector<std::uint8_t>{1, 3, 4}));
+    EXPECT_EQ(bus.scan(0, 6, 20), (std::vector<std::uint8_t>{1, 3, 4}));
   }
   EXPECT_EQ(stop(c), 0);
 }

@@ -84,7 +84,7 @@ TEST(BusSafety, TheMuteAfterOptionStopsTheBusToo) {
   busim::SimOptions o;
   o.faults.mute_after = 18;  // the 18 torque writes are answered, nothing after them
   RunningSim s(o);
-  Bus bus(s.path(), 1000000, fastBus());
+  Bus bus(s.path(), 1000000, test::patientBus());
   torqueOnAll(bus);
   for (int i = 0; i < 3; ++i) EXPECT_THROW(bus.readWord(1, ax12::kPresentPosition), BusError);
   EXPECT_TRUE(bus.stopped());

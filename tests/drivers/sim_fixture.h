@@ -27,6 +27,14 @@ inline dynamixel::BusOptions fastBus() {
   return o;
 }
 
+// For tests that count retries: a timeout no stall of a busy machine reaches, so that every
+// retry is the fault's.
+inline dynamixel::BusOptions patientBus() {
+  dynamixel::BusOptions o = fastBus();
+  o.timeout_ms = 200;
+  return o;
+}
+
 class Stopwatch {
  public:
   double ms() const {
