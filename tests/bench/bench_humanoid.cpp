@@ -8,7 +8,8 @@
 //   episodes (default 3) with each stepper (its Humanoid nodes' "stepper" set in a copy of the
 //   graph); simulated seconds are the sum of episodes.csv's sim_time. engine / bare is the
 //   engine's cost over bare stepping, measured in processor time.
-// render_ms: mean time of one 640x480 frame of the robot (skygraph-run render's size and camera).
+// render_ms: mean time of one 640x480 frame of the robot (skygraph-run render's size and camera);
+// render_ss2_ms: the same with 2x2 supersampling (the app's robot view).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,7 +101,7 @@ render::Scene robotScene(const humanoid::HumanoidModel& model) {
   return scene;
 }
 
-double benchRender(int frames) {
+double benchRender(int frames, int supersample) {
   humanoid::HumanoidModel model;
   std::vector<render::Scene> scenes;
   for (int i = 0; i < 10; ++i) {
@@ -108,7 +109,7 @@ double benchRender(int frames) {
     model.step(0.1);
     scenes.push_back(robotScene(model));
   }
-  render::Renderer renderer(640, 480);
+  render::Renderer renderer(640, 480, supersample);
   render::Camera camera;
   camera.distance = scenes[0].view_distance;
   renderer.render(scenes[0], camera);  // warm-up: textures, first-use costs
@@ -243,8 +244,10 @@ int main(int argc, char** argv) {
                 it == 0 ? "   (default)" : it == 20 ? "   (\"quick\")" : "");
   }
 
-  const double render_ms = benchRender(30);
+  const double render_ms = benchRender(30, 1);
   std::printf("render 640x480 (supersample 1): %.2f ms per frame\n", render_ms);
+  const double render_ss2_ms = benchRender(30, 2);
+  std::printf("render 640x480 (supersample 2): %.2f ms per frame\n", render_ss2_ms);
 
   std::printf("engine: %s, %ld episodes\n", graph.c_str(), episodes);
   Json engine = Json::object();
@@ -266,7 +269,7 @@ int main(int argc, char** argv) {
   }
 
   if (!json_file.empty()) {
-    const Json out = {{"engine", engine}, {"render_ms", render_ms}};
+    const Json out = {{"engine", engine}, {"render_ms", render_ms}, {"render_ss2_ms", render_ss2_ms}};
     std::ofstream file(json_file);
     file << out.dump(2) << "\n";
     if (!file) {

@@ -65,6 +65,12 @@ TEST(Cli, ValidateRunResumeOnTheShippedGraph) {
   auto res = runCli({"resume", run.string(), "--episodes", "50"});
   ASSERT_EQ(res.code, 0) << res.err;
   EXPECT_EQ(episodeReturns(run).size(), 50u);
+  // The resumed run is the uninterrupted one, every column but wall_time.
+  const fs::path whole = dir / "whole";
+  auto w = runCli({"run", kChain, "--episodes", "50", "--seed", "4", "--set", "epsilon=0.3",
+                   "--out", whole.string()});
+  ASSERT_EQ(w.code, 0) << w.err;
+  EXPECT_EQ(test::csvWithoutWallTime(run), test::csvWithoutWallTime(whole));
 }
 
 TEST(Cli, SigintWritesACheckpointAndExits130) {
@@ -96,6 +102,10 @@ TEST(Cli, SigintWritesACheckpointAndExits130) {
   auto res = runCli({"resume", run.string(), "--episodes", std::to_string(rows + 10)});
   EXPECT_EQ(res.code, 0) << res.err;
   EXPECT_EQ(static_cast<long>(episodeReturns(run).size()), rows + 10);
+  const fs::path whole = dir / "whole";
+  auto w = runCli({"run", kChain, "--episodes", std::to_string(rows + 10), "--out", whole.string()});
+  ASSERT_EQ(w.code, 0) << w.err;
+  EXPECT_EQ(test::csvWithoutWallTime(run), test::csvWithoutWallTime(whole));
 }
 
 TEST(Cli, TwoRunsStartedAtOnceOnTheSameOutOneIsRefused) {

@@ -38,24 +38,26 @@ Curve learn(const std::string& graph, long episodes = 300) {
   return c;
 }
 
-TEST(Maze2DLearning, DcobReachesTheGoalWithin300Episodes) {
-  const Curve c = learn("maze2d/dcob.json");
-  EXPECT_LT(c.early, -0.3);
-  EXPECT_GT(c.late, 0.85);
-}
-
 TEST(Maze2DLearning, WfDcobReachesTheGoalWithin300Episodes) {
   const Curve c = learn("maze2d/wf_dcob.json");
   EXPECT_LT(c.early, -0.3);
   EXPECT_GT(c.late, 0.85);
 }
 
-TEST(Maze2DLearning, RadialActionsLearnFarSlowerThanDcob) {
-  // The thesis's ordering (figure 4.4): DCOB well ahead of R16 and WF16 at 300 episodes.
+// The thesis's ordering (figure 4.4) in one test: DCOB reaches the goal, and R16 and WF16 learn
+// too, far slower. Their rise (0.145 and 0.176 measured) is what a learner with alpha0 = 0, whose
+// Boltzmann selection over Q = 0 stays uniform, does not show; the margin 0.08 sits halfway.
+TEST(Maze2DLearning, DcobReachesTheGoalWithin300EpisodesAndRadialActionsRiseFarSlower) {
+  const Curve d = learn("maze2d/dcob.json");
   const Curve r = learn("maze2d/radial.json");
   const Curve w = learn("maze2d/wf_radial.json");
-  EXPECT_LT(r.late, 0.2);
-  EXPECT_LT(w.late, 0.2);
+  EXPECT_LT(d.early, -0.3);
+  EXPECT_GT(d.late, 0.85);
+  for (const Curve& c : {r, w}) {
+    EXPECT_GT(c.late - c.early, 0.08) << "early " << c.early << ", late " << c.late;
+    EXPECT_LT(c.late, 0.2);
+    EXPECT_GT(d.late - c.late, 0.6) << "DCOB " << d.late << ", radial " << c.late;
+  }
 }
 
 TEST(Maze2DLearning, TutorialGraphFindsTheGoalWithin500Episodes) {

@@ -6,6 +6,8 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
+#include <cmath>
+#include <tuple>
 #include <qcustomplot.h>
 
 #include "app/document/commands.h"
@@ -115,6 +117,25 @@ class WindowTest : public QObject {
     const int td = w.probePlot()->findSeries("learner.td_error");
     QVERIFY(td >= 0);
     QTRY_VERIFY(w.probePlot()->graph(td)->dataCount() > 0);
+    // The schedules of section 4.5.1, as the probes read them: every alpha sampled is
+    // 0.3 exp(-0.002 n) and every tau 0.1 exp(-0.005 n) for the episode n it was read in, and n
+    // never goes back as the simulated time runs on.
+    for (const auto& [label, x0, decay] : {std::tuple{"learner.alpha", 0.3, 0.002},
+                                           std::tuple{"learner.tau", 0.1, 0.005}}) {
+      const int series = w.probePlot()->findSeries(label);
+      QVERIFY2(series >= 0, label);
+      const auto data = w.probePlot()->graph(series)->data();
+      QVERIFY2(data->size() > 0, label);
+      double last_n = 0, last_t = -1;
+      for (auto it = data->constBegin(); it != data->constEnd(); ++it) {
+        const double n = -std::log(it->value / x0) / decay;
+        QVERIFY2(std::abs(n - std::round(n)) < 1e-6 && n > -1e-6 && n < 29 + 1e-6,
+                 qPrintable(QString("%1 = %2 at t = %3").arg(label).arg(it->value).arg(it->key)));
+        QVERIFY2(n >= last_n - 1e-6 && it->key >= last_t, label);
+        last_n = n;
+        last_t = it->key;
+      }
+    }
   }
 
   void aNewUserBuildsTheTutorialFromAnEmptyCanvasSavesAndRunsItHeadless() {

@@ -102,6 +102,45 @@ TEST(BfFile, SpringDamperRunSavesBfsThatALaterRunReads) {
       << r.err;
 }
 
+// A run that reads the BFs another run allocated and saved uses exactly those BFs, so with the
+// same seed it repeats that run's episodes: allocation "file" is how a BF set is reused
+// (section 2.3.3's dynamics-based and spring-damper allocations are costly to repeat).
+TEST(BfFile, ARunOnSavedBfsHasTheSameBfsAndTheSameEpisodes) {
+  const fs::path dir = test::freshDir("bf-file-reuse");
+  const fs::path shipped = test::sourceDir() / "graphs/humanoid/crawl/5dof_sprdmp_dcob.json";
+  RunOptions o = shortRun(shipped, dir / "allocated");
+  o.episodes = 2;
+  o.sets = {{"max_time", "0.3"}};
+  auto r = test::runGraph(o);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  fs::copy_file(dir / "allocated" / "bfs.json", dir / "saved.json");
+
+  Json g = Json::parse(test::readText(shipped));
+  for (Json& n : g["nodes"])
+    if (n["id"] == "bf") {
+      n["params"]["allocation"] = "file";
+      n["params"]["bf_file"] = "saved.json";
+    }
+  writeText(dir / "reuse.json", g.dump(1));
+  o.graph_file = dir / "reuse.json";
+  o.out_dir = dir / "reused";
+  r = test::runGraph(o);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+
+  std::vector<bf::Gaussian> allocated, reused;
+  std::string error;
+  ASSERT_TRUE(bf::readBfFile(dir / "allocated" / "bfs.json", allocated, error)) << error;
+  ASSERT_TRUE(bf::readBfFile(dir / "reused" / "bfs.json", reused, error)) << error;
+  ASSERT_EQ(reused.size(), allocated.size());
+  for (size_t k = 0; k < allocated.size(); ++k) {
+    EXPECT_EQ(reused[k].mu, allocated[k].mu) << "BF " << k;
+    EXPECT_EQ(reused[k].sigma, allocated[k].sigma) << "BF " << k;
+  }
+  const std::string episodes = test::csvWithoutWallTime(dir / "allocated");
+  EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 3) << episodes;
+  EXPECT_EQ(test::csvWithoutWallTime(dir / "reused"), episodes);
+}
+
 // The 3-DoF crawling graph with its DoF node's state convention and its BF node's parameters.
 std::string graphWith(const std::string& convention, const Json& bf_params) {
   Json g = Json::parse(test::readText(test::sourceDir() / "graphs/humanoid/crawl/3dof_grid_dcob.json"));

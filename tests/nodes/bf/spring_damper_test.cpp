@@ -186,6 +186,28 @@ TEST(SpringDamper, MatchesAlgorithm6LineByLine) {
   }
 }
 
+// Two iterations of algorithm 6 worked by hand: K = 2 on [0, 1], r = 0.3, centers drawn at 0.4
+// and 0.6, the default constants (K_sp 1, F_m 0.2, f_ri 0.1, D_r 10, D_s 2, m 5, dt 0.1).
+// 1: d = 0.2 < 2r: the spring 1 (0.6 - 0.2) / 0.2 * 0.2 = 0.4 pushes them apart, no margin is
+//    reached (0.06 < p < 0.94); f_r = 0.1 - 0.4 = -0.3. r stays 0.3 (v_r was 0), v_r = -0.006;
+//    the centers stay (v was 0), v = -+0.4 * 0.1 / 5 = -+0.008.
+// 2: the spring again 0.4, less damping 2 * 0.008: f = -+0.384; f_r = -0.3 - 10 (-0.006) = -0.24.
+//    r = 0.3 + 0.1 (-0.006) = 0.2994, centers 0.4 -+ 0.1 * 0.008 = 0.3992 and 0.6008.
+TEST(SpringDamper, TwoIterationsByHand) {
+  SpringDamperSpec s = cube(2, 1, 0, 1);
+  s.initial_radius = 0.3;
+  s.max_iterations = 2;
+  s.tolerance = 1e-12;
+  std::vector<double> draws = {0.4, 0.6};
+  size_t next = 0;
+  const SpringDamperResult r = springDamperAllocation(s, [&] { return draws.at(next++); });
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_NEAR(r.radius, 0.2994, 1e-15);
+  ASSERT_EQ(r.centers.size(), 2u);
+  EXPECT_NEAR(r.centers[0](0), 0.3992, 1e-15);
+  EXPECT_NEAR(r.centers[1](0), 0.6008, 1e-15);
+}
+
 TEST(SpringDamper, FillsASquareWith25) {
   SpringDamperSpec s = cube(25, 2, -1, 1);
   s.tolerance = 1e-5;

@@ -54,15 +54,26 @@ TEST(LinearQ, GradientIsPhiInTheActionsBlockOnly) {
   EXPECT_TRUE(target.isApprox(expected, kEps)) << target.transpose();
 }
 
-TEST(LinearQ, OverNGnetFeatures) {
-  const bf::NGnet net(bf::gridAllocation(bf::maze2dGrid()));
-  LinearQ q(net.size(), 4);
-  q.parameters().setLinSpaced(-1.0, 1.0);
+// phi of eq. 2.4 and Q = theta_a . phi worked by hand at one point, for two BFs of different
+// widths: mu_0 = (0, 0), Sigma_0 = 0.25 I and mu_1 = (1, 0), Sigma_1 = I, at x = (0.25, 0).
+//   G_0 = det(Sigma_0)^(-1/2) exp(-0.5 * 0.0625 / 0.25) = 4 exp(-0.125)
+//   G_1 = exp(-0.5 * 0.5625) = exp(-0.28125)
+//   phi_0 = 4 / (4 + exp(-0.15625)) = 4 / 4.8553453273 = 0.823834296091, phi_1 = 0.176165703909
+// With theta_0 = (1, -2) and theta_1 = (0.5, 3): Q_0 = phi_0 - 2 phi_1 = 0.471502888272,
+// Q_1 = 0.5 phi_0 + 3 phi_1 = 0.940414259773.
+TEST(LinearQ, OverNGnetFeaturesByHand) {
+  const bf::NGnet net({{vec({0, 0}), Eigen::Matrix2d::Identity() * 0.25},
+                       {vec({1, 0}), Eigen::Matrix2d::Identity()}});
   Eigen::VectorXd phi;
-  net.features(vec({0.3, -0.4}), phi);
-  const Eigen::Index k = net.size();
-  for (int a = 0; a < 4; ++a)
-    EXPECT_NEAR(q.value(phi, {a}), q.parameters().segment(a * k, k).dot(phi), kEps);
+  net.features(vec({0.25, 0}), phi);
+  ASSERT_EQ(phi.size(), 2);
+  EXPECT_NEAR(phi(0), 0.823834296091, 1e-11);
+  EXPECT_NEAR(phi(1), 0.176165703909, 1e-11);
+  LinearQ q(2, 2);
+  q.parameters() << 1, -2, 0.5, 3;
+  EXPECT_NEAR(q.value(phi, {0}), 0.471502888272, 1e-11);
+  EXPECT_NEAR(q.value(phi, {1}), 0.940414259773, 1e-11);
+  EXPECT_NEAR(q.maxValue(phi), 0.940414259773, 1e-11);
 }
 
 TEST(LinearQ, RejectsBadSizesAndActions) {

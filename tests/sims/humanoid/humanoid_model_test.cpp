@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -393,18 +392,16 @@ TEST(HumanoidModel, ResetRestoresTheStandingState) {
   EXPECT_EQ(model.time(), 0.0);
 }
 
-TEST(HumanoidModel, SimulationSpeed) {
+// Its speed is bench_humanoid's (the "bare HumanoidModel" table); here only that two seconds
+// lying still stay stable on both steppers.
+TEST(HumanoidModel, TwoSecondsStayStableOnBothSteppers) {
   for (bool quick : {true, false}) {
     HumanoidOptions o;
     o.quick_step = quick;
     HumanoidModel model(o);
-    const double sim_seconds = 2.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    model.step(sim_seconds);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s stepper: %.1f simulated s per wall s (%.2f us per 0.2 ms step)\n",
-                quick ? "quick" : "exact", sim_seconds / wall, wall / (sim_seconds / 0.0002) * 1e6);
-    EXPECT_FALSE(model.unstable());
+    model.step(2.0);
+    EXPECT_FALSE(model.unstable()) << (quick ? "quick" : "exact");
+    EXPECT_NEAR(model.time(), 2.0, 1e-9);
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -169,30 +168,6 @@ TEST(Renderer, TwoRenderersInterleave) {
   const Image first = a.render(threeShapes(), Camera{});
   b.render(humanoid(20), Camera{});
   EXPECT_EQ(a.render(threeShapes(), Camera{}).rgba, first.rgba);
-}
-
-TEST(Renderer, Timing640x480) {
-  Scene scene = humanoid(25);
-  for (int i = 0; i < 6; ++i) {
-    scene.shapes.push_back({i % 2 ? Shape::Sphere : Shape::Box, {0.15, 0.15, 0.15},
-                            rotation(0, 0, 1, 15.0 * i), {0.6, -0.9 + 0.35 * i, 0.08},
-                            {0.4f, 0.6f, 0.8f}});
-  }
-  std::printf("humanoid scene: %zu shapes\n", scene.shapes.size());
-  for (const int ss : {1, 2}) {
-    Renderer renderer(640, 480, ss);
-    renderer.render(scene, Camera{});
-    constexpr int kFrames = 30;
-    const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < kFrames; ++i) renderer.render(scene, Camera{});
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count() / kFrames;
-    std::printf("640x480 supersample %d: %.2f ms per frame\n", ss, ms);
-    if (ss == 1) {
-      EXPECT_LT(ms, 50) << "software rendering far slower than expected";
-    }
-  }
 }
 
 TEST(Png, WritesAReadablePng) {
