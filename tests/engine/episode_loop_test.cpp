@@ -78,6 +78,21 @@ TEST_F(LoopTest, EpisodeIsStartThenStepsThenEnd) {
   EXPECT_EQ(r.end_reason, "goal");
 }
 
+// Each episode's return, actions and steps are its own: the second of two equal episodes
+// reports what the first did, not their sum.
+TEST_F(LoopTest, EachEpisodeCountsItsReturnActionsAndStepsAfresh) {
+  ASSERT_EQ(loop->dt.set(Json(0.5)), std::nullopt);
+  rec->finish_at_step = 2;
+  const EpisodeResult first = loop->runEpisode(0);
+  const EpisodeResult second = loop->runEpisode(1);
+  for (const EpisodeResult& r : {first, second}) {
+    EXPECT_DOUBLE_EQ(r.total_return, 1.5);
+    EXPECT_EQ(r.actions, 2);
+    EXPECT_EQ(r.steps, 3);
+    EXPECT_DOUBLE_EQ(r.sim_time, 1.5);
+  }
+}
+
 TEST_F(LoopTest, MaxTimeAndMaxStepsEndTheEpisode) {
   ASSERT_EQ(loop->dt.set(Json(0.01)), std::nullopt);
   ASSERT_EQ(loop->max_time.set(Json(12.0)), std::nullopt);

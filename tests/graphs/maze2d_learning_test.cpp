@@ -45,8 +45,10 @@ TEST(Maze2DLearning, WfDcobReachesTheGoalWithin300Episodes) {
 }
 
 // The thesis's ordering (figure 4.4) in one test: DCOB reaches the goal, and R16 and WF16 learn
-// too, far slower. Their rise (0.145 and 0.176 measured) is what a learner with alpha0 = 0, whose
-// Boltzmann selection over Q = 0 stays uniform, does not show; the margin 0.08 sits halfway.
+// too, far slower. Their rise, late minus early, is what a non-learner does not show: measured
+// (skygraph-run run graphs/maze2d/radial.json --episodes 300 --seed S [--set alpha0=0], S = 1-4)
+// 0.145 for R16 and 0.176 for WF16 (per seed 0.100-0.180 and 0.120-0.221), and with alpha0 = 0,
+// whose Boltzmann selection over Q = 0 stays uniform, -0.000 for both (per seed within 0.001).
 TEST(Maze2DLearning, DcobReachesTheGoalWithin300EpisodesAndRadialActionsRiseFarSlower) {
   const Curve d = learn("maze2d/dcob.json");
   const Curve r = learn("maze2d/radial.json");

@@ -5,12 +5,15 @@ Each mutant replaces one exact text of one source file, rebuilds its targets inc
 build directory of its own (never build/), runs the fast tests named for it (ctest -R, with a
 timeout) and restores the file, also when the run is interrupted. A mutant is "killed" when a test
 fails, "survived" when they all pass, "build-failed" when it does not compile (left out of the
-score). The report (markdown) lists every mutant and the score, killed / (killed + survived).
+score). The report (markdown, with its rows as JSON beside it) lists every mutant and the score,
+killed / (killed + survived); a run of some mutants (--only) updates their rows.
 
   python3 tests/mutation/run_mutants.py [--build-dir DIR] [--list FILE] [--report FILE]
                                         [--only NAME,...] [--timeout S] [--check]
 """
 import argparse
+import fcntl
+import json
 import os
 import re
 import signal
@@ -87,7 +90,8 @@ class Restorer:
             return
         with open(self.path, "w", encoding="utf-8") as f:
             f.write(self.text)
-        os.remove(self.backup)
+        if os.path.exists(self.backup):
+            os.remove(self.backup)
         self.path = self.text = None
 
 
@@ -145,12 +149,6 @@ def main():
             sys.exit(f"{args.list}: no mutant named " + ", ".join(sorted(unknown)))
         mutants = [m for m in mutants if m["name"] in wanted]
 
-    build = os.path.abspath(args.build_dir)
-    if os.path.abspath(build) == os.path.join(SOURCE, "build"):
-        sys.exit("--build-dir: build/ is the developer's; mutants build in a directory of their own")
-    restorer = Restorer(os.path.join(build, "mutation-backup.txt"))
-    os.makedirs(build, exist_ok=True)
-    restorer.recover()
 
     # Every mutant applies to exactly one place, checked before anything is built.
     for m in mutants:
@@ -165,6 +163,19 @@ def main():
     if args.check:
         print(f"{len(mutants)} mutants, each applies to exactly one place")
         return 0
+
+    build = os.path.abspath(args.build_dir)
+    if os.path.abspath(build) == os.path.join(SOURCE, "build"):
+        sys.exit("--build-dir: build/ is the developer's; mutants build in a directory of their own")
+    os.makedirs(build, exist_ok=True)
+    # One run at a time per build directory: a second one would restore the first one's file.
+    lock = open(os.path.join(build, "mutation.lock"), "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        sys.exit(f"another run_mutants.py is running in {build}")
+    restorer = Restorer(os.path.join(build, "mutation-backup.txt"))
+    restorer.recover()
 
     def stop(signum, _frame):
         restorer.restore()
@@ -188,7 +199,15 @@ def main():
         if r != "pass":
             sys.exit(f"unmutated, the tests '{regex}' give '{r}'; see {log.name}")
 
-    results = []
+    # A run of some mutants (--only) updates their rows of the last run's results; every
+    # mutant's row is saved as soon as it is known, so a run cut short keeps what it found.
+    saved = os.path.splitext(args.report)[0] + ".json"
+    rows = {}
+    if args.only and os.path.exists(saved):
+        with open(saved, encoding="utf-8") as f:
+            rows = {r["name"]: r for r in json.load(f)}
+    order = [m["name"] for m in parse_list(args.list)[0]]
+    score = (0, 0, 0)
     for i, m in enumerate(mutants, 1):
         path = os.path.join(SOURCE, m["file"])
         original = open(path, encoding="utf-8").read()
@@ -209,27 +228,37 @@ def main():
         finally:
             restorer.restore()
         seconds = time.time() - t0
-        results.append((m, outcome, seconds))
+        rows[m["name"]] = {"name": m["name"], "file": m["file"], "why": m["why"], "tests": m["tests"],
+                           "outcome": outcome, "seconds": round(seconds),
+                           "when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+        score = write_report(args.report, saved, [rows[n] for n in order if n in rows])
         print(f"[{i}/{len(mutants)}] {m['name']}: {outcome} ({seconds:.0f} s)", flush=True)
 
     # The restored sources, rebuilt, so the directory is left as the tree is.
     run(["cmake", "--build", build, "-j2", "--target"] + targets, 7200, log)
-    killed = sum(1 for _, o, _ in results if o == "killed")
-    survived = sum(1 for _, o, _ in results if o == "survived")
+    killed, scored, survived = score
+    print(f"score {killed}/{scored} = {100.0 * killed / max(scored, 1):.1f}%; report in {args.report}")
+    return 0 if scored and survived == 0 else 1
+
+
+def write_report(report, saved, rows):
+    """The rows as JSON and as a markdown table with the score; returns (killed, scored, survived)."""
+    with open(saved, "w", encoding="utf-8") as f:
+        json.dump(rows, f, indent=1)
+    count = lambda outcome: sum(1 for r in rows if r["outcome"] == outcome)
+    killed, survived = count("killed"), count("survived")
     scored = killed + survived
     score = 100.0 * killed / scored if scored else 0.0
-    with open(args.report, "w", encoding="utf-8") as f:
+    with open(report, "w", encoding="utf-8") as f:
         f.write("# Mutation report\n\n")
-        f.write(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
-                f"`python3 tests/mutation/run_mutants.py`: {killed} killed, {survived} survived, "
-                f"{sum(1 for _, o, _ in results if o == 'build-failed')} did not build, "
-                f"{sum(1 for _, o, _ in results if o == 'no-tests')} matched no test; "
-                f"score {killed}/{scored} = {score:.1f}%.\n\n")
-        f.write("| mutant | file | fault | tests | outcome | s |\n|---|---|---|---|---|---|\n")
-        for m, o, s in results:
-            f.write(f"| {m['name']} | `{m['file']}` | {m['why']} | `{m['tests']}` | {o} | {s:.0f} |\n")
-    print(f"score {killed}/{scored} = {score:.1f}%; report in {args.report}")
-    return 0 if scored and survived == 0 else 1
+        f.write(f"`python3 tests/mutation/run_mutants.py`: {len(rows)} mutants, {killed} killed, "
+                f"{survived} survived, {count('build-failed')} did not build, "
+                f"{count('no-tests')} matched no test; score {killed}/{scored} = {score:.1f}%.\n\n")
+        f.write("| mutant | file | fault | tests | outcome | s | run |\n|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write(f"| {r['name']} | `{r['file']}` | {r['why']} | `{r['tests']}` | {r['outcome']} "
+                    f"| {r['seconds']} | {r['when']} |\n")
+    return killed, scored, survived
 
 
 if __name__ == "__main__":

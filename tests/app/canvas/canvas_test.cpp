@@ -4,6 +4,7 @@
 #include <QLineEdit>
 #include <QPointer>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QTreeWidget>
 #include <QUndoStack>
@@ -510,10 +511,13 @@ void CanvasTest::fitAllShowsEverythingAndMinimapAppearsWhenNeeded() {
   QVERIFY(!view_->minimap()->isVisible());
 }
 
-// Writes the canvas of the tutorial graph to the file named by SKYGRAPH_CANVAS_PNG, to look at.
+// The canvas of the tutorial graph as a picture: written to the file named by
+// SKYGRAPH_CANVAS_PNG to look at (else to a temporary folder), and probed where things must be:
+// a linked port is filled with its type's colour, an unlinked one white.
 void CanvasTest::renderToPng() {
-  const QString out = qEnvironmentVariable("SKYGRAPH_CANVAS_PNG");
-  if (out.isEmpty()) QSKIP("set SKYGRAPH_CANVAS_PNG to write a picture of the canvas");
+  QTemporaryDir tmp;
+  QString out = qEnvironmentVariable("SKYGRAPH_CANVAS_PNG");
+  if (out.isEmpty()) out = tmp.filePath("canvas.png");
   QFile f(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/tutorial/chain_walk.json"));
   QVERIFY(f.open(QIODevice::ReadOnly));
   Json j = Json::parse(f.readAll().toStdString());
@@ -534,6 +538,16 @@ void CanvasTest::renderToPng() {
   QCOMPARE(refused.count(), 1);
   QTest::qWait(50);
   QVERIFY(view_->grab().save(out));
+  const QImage shot = view_->viewport()->grab().toImage();
+  auto colorDistance = [](const QColor& a, const QColor& b) {
+    return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
+  };
+  for (const char* linked : {"walk.state", "learner.state", "loop.control_step"}) {
+    const QColor c = shot.pixelColor(portPos(linked));
+    QVERIFY2(colorDistance(c, scene_->portItem(linked)->color()) < 40, qPrintable(QString(linked) + " " + c.name()));
+  }
+  QVERIFY2(colorDistance(shot.pixelColor(portPos("count.count")), Qt::white) < 40,
+           qPrintable(shot.pixelColor(portPos("count.count")).name()));
   // Closer in, the rest of the graph is in the minimap.
   view_->setZoom(1.8, portPos("learner.state"));
   QTest::qWait(50);

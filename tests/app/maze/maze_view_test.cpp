@@ -209,7 +209,14 @@ class MazeViewTest : public QObject {
     QVERIFY(view.exportPng(path, 500));
     const QImage image(path);
     QCOMPARE(image.size(), QSize(500, 500));
-    QVERIFY(luminanceVariance(image) > 0.0);
+    // The file shows the maze, not only some picture: dark walls and the heat map's ends.
+    const QRectF plane = view.planeRect(QSize(500, 500));
+    for (const auto& w : sampleSnapshot().walls) {
+      const QColor c = image.pixelColor(canvasPoint(plane, (w[0] + w[2]) / 2, (w[1] + w[3]) / 2));
+      QVERIFY2(c.red() < 70 && c.green() < 70 && c.blue() < 70, qPrintable(c.name()));
+    }
+    QVERIFY(colorDistance(image.pixelColor(canvasPoint(plane, -0.9, -0.6)), skygraph::app::viridis(0.0)) < 30);
+    QVERIFY(colorDistance(image.pixelColor(canvasPoint(plane, 0.9, -0.6)), skygraph::app::viridis(1.0)) < 30);
   }
 
   void pngShowsWallsAndHeatMap() {

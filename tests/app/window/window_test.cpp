@@ -3,6 +3,7 @@
 #include <QImage>
 #include <QProcess>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
@@ -12,11 +13,18 @@
 
 #include "app/document/commands.h"
 #include "engine/core/graph.h"
+#include "app/canvas/graph_scene.h"
+#include "app/canvas/graph_view.h"
+#include "app/canvas/node_item.h"
 #include "app/canvas/palette.h"
+#include "app/canvas/port_item.h"
+#include "app/inspector/inspector.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "tests/support/app_window.h"
+#include "tests/support/run_helpers.h"
 
 using namespace skygraph;
 using namespace skygraph::app;
@@ -138,22 +146,26 @@ class WindowTest : public QObject {
     }
   }
 
+  // Everything through the user's own gestures: the palette's search and Enter, Auto-Layout's
+  // shortcut, each link dragged from port to port on the canvas, directions typed into the
+  // Inspector. What it built must then run exactly as the shipped tutorial does (the tutorial
+  // is the palette's defaults with 4 directions), row for row, with the same node ids.
   void aNewUserBuildsTheTutorialFromAnEmptyCanvasSavesAndRunsItHeadless() {
-    MainWindow w(registry_, {.offer_recovery = false, .restore_settings = false});
-    w.show();
+    auto w = test::shownWindow(registry_);
+    QVERIFY(w);
     QTemporaryDir dir;
-    // The palette alone: search, then Enter, for each node of the maze tutorial.
-    auto* palette = w.findChild<Palette*>();
+    auto* palette = w->findChild<Palette*>();
     QVERIFY(palette);
     for (const char* type : {"EpisodeLoop", "Maze2D", "NGnet", "RadialActions", "LinearQ", "QLambda"}) {
       palette->setFilter(type);
       QVERIFY2(palette->visibleTypes().contains(type), type);
       QTest::keyClick(palette->searchBox(), Qt::Key_Return);
     }
-    QCOMPARE(static_cast<int>(w.document()->nodes().size()), 6);
-    // The ids the canvas gave them, by type.
-    QHash<QString, QString> id;
-    for (const DocNode& n : w.document()->nodes()) id[n.type] = n.id;
+    QCOMPARE(static_cast<int>(w->document()->nodes().size()), 6);
+    QHash<QString, QString> id;  // the ids the canvas gave them, by type
+    for (const DocNode& n : w->document()->nodes()) id[n.type] = n.id;
+    w->view()->setFocus(Qt::MouseFocusReason);
+    QTest::keyClick(w->view()->viewport(), Qt::Key_L, Qt::ControlModifier | Qt::ShiftModifier);
     const std::pair<const char*, const char*> links[] = {
         {"EpisodeLoop.episode_start", "Maze2D.episode_start"},
         {"EpisodeLoop.episode_start", "QLambda.episode_start"},
@@ -170,21 +182,77 @@ class WindowTest : public QObject {
       const QString t(typed);
       return id[t.section('.', 0, 0)] + "." + t.section('.', 1);
     };
+    QWidget* vp = w->view()->viewport();
     for (const auto& [from, to] : links) {
-      const auto refused = w.document()->checkLink(label(from), label(to));
-      QVERIFY2(!refused, qPrintable(refused.value_or("")));
-      w.undoStack()->push(new AddLinkCommand(w.document(), {label(from), label(to)}));
+      PortItem* a = w->scene()->portItem(label(from));
+      PortItem* b = w->scene()->portItem(label(to));
+      QVERIFY2(a && b, from);
+      // The user scrolls and zooms until both ends are in sight, then drags.
+      w->view()->fitInView(QRectF(a->anchor(), b->anchor()).normalized().adjusted(-150, -100, 150, 100),
+                           Qt::KeepAspectRatio);
+      const QPoint p = w->view()->mapFromScene(a->anchor()), q = w->view()->mapFromScene(b->anchor());
+      QTest::mousePress(vp, Qt::LeftButton, {}, p);
+      QTest::mouseMove(vp, (p + q) / 2);
+      QTest::mouseMove(vp, q);
+      QTest::mouseRelease(vp, Qt::LeftButton, {}, q);
+      const DocLink made{label(from), label(to)};
+      QVERIFY2(std::find(w->document()->links().begin(), w->document()->links().end(), made) !=
+                   w->document()->links().end(),
+               qPrintable(made.from + " -> " + made.to));
     }
-    w.undoStack()->push(new SetParamCommand(w.document(), id["RadialActions"], "directions", Json(4)));
-    QVERIFY(w.document()->validate().empty());
+    QCOMPARE(static_cast<int>(w->document()->links().size()), 17);
+    // A click on the node selects it; 4 typed over the 16 of the directions field, then Enter.
+    NodeItem* radial = w->scene()->nodeItem(id["RadialActions"]);
+    QVERIFY(radial);
+    w->view()->fitInView(radial->sceneBoundingRect().adjusted(-50, -50, 50, 50), Qt::KeepAspectRatio);
+    QTest::mouseClick(vp, Qt::LeftButton, {},
+                      w->view()->mapFromScene(radial->sceneBoundingRect().center()));
+    QTRY_COMPARE(w->inspector()->shownNode(), id["RadialActions"]);
+    QCoreApplication::processEvents();
+    auto* directions = qobject_cast<QSpinBox*>(w->inspector()->editor("directions"));
+    QVERIFY(directions);
+    directions->setFocus(Qt::MouseFocusReason);
+    directions->selectAll();
+    QTest::keyClicks(directions, "4");
+    QTest::keyClick(directions, Qt::Key_Return);
+    QVERIFY(w->document()->node(id["RadialActions"])->params["directions"] == Json(4));
+    QVERIFY(w->document()->validate().empty());
     const QString file = dir.filePath("my_tutorial.json");
-    QVERIFY(w.saveTo(file));
-    QVERIFY(!w.document()->isDirty());
-    QProcess run;
-    run.start(SKYGRAPH_RUN_BINARY, {"run", file, "--episodes", "20", "--out", dir.filePath("run")});
-    QVERIFY(run.waitForFinished(60000));
-    QCOMPARE(run.exitCode(), 0);
-    QVERIFY(QFile::exists(dir.filePath("run/episodes.csv")));
+    QVERIFY(w->saveTo(file));
+    QVERIFY(!w->document()->isDirty());
+
+    // The shipped tutorial with the same ids.
+    std::string text = test::readText(SKYGRAPH_SOURCE_DIR "/graphs/tutorial/maze2d_radial.json");
+    Json tutorial = Json::parse(text);
+    const std::map<std::string, QString> ids = {{"loop", id["EpisodeLoop"]}, {"maze", id["Maze2D"]},
+                                                {"bf", id["NGnet"]}, {"radial", id["RadialActions"]},
+                                                {"q", id["LinearQ"]}, {"learner", id["QLambda"]}};
+    auto renamed = [&](const std::string& l) {
+      const auto dot = l.find('.');
+      return ids.at(l.substr(0, dot)).toStdString() + l.substr(dot);
+    };
+    for (Json& n : tutorial["nodes"]) n["id"] = ids.at(n["id"].get<std::string>()).toStdString();
+    for (Json& l : tutorial["links"]) {
+      l["from"] = renamed(l["from"]);
+      l["to"] = renamed(l["to"]);
+    }
+    tutorial.erase("ui");
+    const QString shipped = dir.filePath("tutorial.json");
+    QFile out(shipped);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(QByteArray::fromStdString(tutorial.dump(1)));
+    out.close();
+    for (const auto& [graph, run_dir] : {std::pair{file, QString("run")}, {shipped, QString("shipped")}}) {
+      QProcess run;
+      run.start(SKYGRAPH_RUN_BINARY, {"run", graph, "--episodes", "20", "--seed", "1", "--out",
+                                      dir.filePath(run_dir)});
+      QVERIFY(run.waitForFinished(60000));
+      QCOMPARE(run.exitCode(), 0);
+    }
+    const std::string rows = test::csvWithoutWallTime(dir.filePath("run").toStdString());
+    QCOMPARE(std::count(rows.begin(), rows.end(), '\n'), 21L);
+    QCOMPARE(QString::fromStdString(rows),
+             QString::fromStdString(test::csvWithoutWallTime(dir.filePath("shipped").toStdString())));
   }
 
   void aGraphWithProblemsOpensListsThemAndRefusesToRun() {

@@ -186,26 +186,31 @@ TEST(SpringDamper, MatchesAlgorithm6LineByLine) {
   }
 }
 
-// Two iterations of algorithm 6 worked by hand: K = 2 on [0, 1], r = 0.3, centers drawn at 0.4
-// and 0.6, the default constants (K_sp 1, F_m 0.2, f_ri 0.1, D_r 10, D_s 2, m 5, dt 0.1).
+// Three iterations of algorithm 6 worked by hand: K = 2 on [0, 1], r = 0.3, centers drawn at 0.4
+// and 0.6, the default constants (K_sp 1, F_m 0.2, f_ri 0.1, D_r 10, D_s 2, m 5, dt 0.1). Each
+// iteration moves r and p by their velocities before the velocities change (lines 25-28).
 // 1: d = 0.2 < 2r: the spring 1 (0.6 - 0.2) / 0.2 * 0.2 = 0.4 pushes them apart, no margin is
-//    reached (0.06 < p < 0.94); f_r = 0.1 - 0.4 = -0.3. r stays 0.3 (v_r was 0), v_r = -0.006;
-//    the centers stay (v was 0), v = -+0.4 * 0.1 / 5 = -+0.008.
+//    reached (0.06 < p < 0.94); f_r = 0.1 - 0.4 = -0.3. r stays 0.3, v_r = 0.1 (-0.3) / 5 =
+//    -0.006; the centers stay, v = -+0.4 * 0.1 / 5 = -+0.008.
 // 2: the spring again 0.4, less damping 2 * 0.008: f = -+0.384; f_r = -0.3 - 10 (-0.006) = -0.24.
-//    r = 0.3 + 0.1 (-0.006) = 0.2994, centers 0.4 -+ 0.1 * 0.008 = 0.3992 and 0.6008.
-TEST(SpringDamper, TwoIterationsByHand) {
+//    r = 0.3 - 0.0006 = 0.2994, v_r = -0.006 - 0.0048 = -0.0108; p = 0.3992 and 0.6008,
+//    v = -+(0.008 + 0.00768) = -+0.01568.
+// 3: d = 0.2016, 2r = 0.5988: the spring 0.3972, f = -+(0.3972 - 0.03136); f_r = 0.1 - 0.3972
+//    + 0.108 = -0.1892. r = 0.2994 - 0.00108 = 0.29832, p = 0.3992 -+ 0.001568 = 0.397632 and
+//    0.602368.
+TEST(SpringDamper, ThreeIterationsByHand) {
   SpringDamperSpec s = cube(2, 1, 0, 1);
   s.initial_radius = 0.3;
-  s.max_iterations = 2;
+  s.max_iterations = 3;
   s.tolerance = 1e-12;
   std::vector<double> draws = {0.4, 0.6};
   size_t next = 0;
   const SpringDamperResult r = springDamperAllocation(s, [&] { return draws.at(next++); });
-  EXPECT_EQ(r.iterations, 2);
-  EXPECT_NEAR(r.radius, 0.2994, 1e-15);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_NEAR(r.radius, 0.29832, 1e-15);
   ASSERT_EQ(r.centers.size(), 2u);
-  EXPECT_NEAR(r.centers[0](0), 0.3992, 1e-15);
-  EXPECT_NEAR(r.centers[1](0), 0.6008, 1e-15);
+  EXPECT_NEAR(r.centers[0](0), 0.397632, 1e-15);
+  EXPECT_NEAR(r.centers[1](0), 0.602368, 1e-15);
 }
 
 TEST(SpringDamper, FillsASquareWith25) {
