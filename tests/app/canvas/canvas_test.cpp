@@ -542,12 +542,22 @@ void CanvasTest::renderToPng() {
   auto colorDistance = [](const QColor& a, const QColor& b) {
     return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
   };
-  for (const char* linked : {"walk.state", "learner.state", "loop.control_step"}) {
-    const QColor c = shot.pixelColor(portPos(linked));
-    QVERIFY2(colorDistance(c, scene_->portItem(linked)->color()) < 40, qPrintable(QString(linked) + " " + c.name()));
+  // A port's mark has a radius of 5 scene units; an unlinked one is a white ring around a dot of
+  // 0.45 of it in its colour. Probed at its centre and at 0.72 of the radius (learner.state is
+  // left out: the refused drag ended on it, and its refusal is drawn there).
+  auto ring = [&](const char* label) {
+    return viewPos(scene_->portItem(label)->anchor() + QPointF(0.72 * 5.0, 0));
+  };
+  for (const char* linked : {"walk.state", "walk.reward", "loop.control_step"}) {
+    const QColor c = shot.pixelColor(portPos(linked)), r = shot.pixelColor(ring(linked));
+    const QColor want = scene_->portItem(linked)->color();
+    QVERIFY2(colorDistance(c, want) < 40 && colorDistance(r, want) < 40,
+             qPrintable(QString(linked) + " " + c.name() + " " + r.name() + " " + want.name()));
   }
-  QVERIFY2(colorDistance(shot.pixelColor(portPos("count.count")), Qt::white) < 40,
-           qPrintable(shot.pixelColor(portPos("count.count")).name()));
+  const QColor dot = shot.pixelColor(portPos("loop.return")), white = shot.pixelColor(ring("loop.return"));
+  QVERIFY2(colorDistance(dot, scene_->portItem("loop.return")->color()) < 40, qPrintable(dot.name()));
+  // At this zoom the ring is a pixel or two wide and blends at its edges: near white, far from the dot.
+  QVERIFY2(white.lightness() > 200 && colorDistance(white, dot) > 150, qPrintable(white.name()));
   // Closer in, the rest of the graph is in the minimap.
   view_->setZoom(1.8, portPos("learner.state"));
   QTest::qWait(50);

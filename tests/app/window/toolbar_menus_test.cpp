@@ -9,6 +9,7 @@
 #include <QToolBar>
 #include <QToolButton>
 
+#include "app/canvas/graph_view.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
 #include "tests/support/app_window.h"
@@ -58,20 +59,34 @@ class ToolbarMenusTest : public QObject {
   void theEpisodesTypedIntoTheToolbarAreTheRunsLength() {
     auto* episodes = w_->findChild<QSpinBox*>("episodes");
     QVERIFY(episodes);
-    episodes->setFocus(Qt::MouseFocusReason);
-    episodes->selectAll();
-    QTest::keyClicks(episodes, "7");
-    QTest::keyClick(episodes, Qt::Key_Return);
-    QCOMPARE(episodes->value(), 7);
+    auto type = [&](const char* n) {
+      episodes->setFocus(Qt::MouseFocusReason);
+      episodes->selectAll();
+      QTest::keyClicks(episodes, n);
+      QTest::keyClick(episodes, Qt::Key_Return);
+    };
+    type("3");
+    QCOMPARE(episodes->value(), 3);
     QSignalSpy finished(w_->runner(), &RunController::episodeFinished);
-    // Step episode: one episode, then the run waits.
+    // Run: three episodes, then Finished.
+    QTest::mouseClick(button("run"), Qt::LeftButton);
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 3, 20000);
+    QTRY_COMPARE(w_->runner()->state(), RunController::State::Finished);
+    QTest::qWait(100);
+    QCOMPARE(finished.count(), 3);
+    // Reset loads a new run of seven, paused; Step episode runs one episode of it, then it waits;
+    // Run does the rest.
+    type("7");
+    finished.clear();
+    QToolButton* reset = button("reset");
+    QVERIFY(reset && reset->isEnabled());
+    QTest::mouseClick(reset, Qt::LeftButton);
     QToolButton* step = button("stepEpisode");
-    QVERIFY(step && step->isEnabled());
+    QTRY_VERIFY(step && step->isEnabled());
     QTest::mouseClick(step, Qt::LeftButton);
     QTRY_COMPARE(finished.count(), 1);
     QTest::qWait(100);
     QCOMPARE(finished.count(), 1);
-    // Run: the other six, then Finished.
     QTest::mouseClick(button("run"), Qt::LeftButton);
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 7, 20000);
     QTRY_COMPARE(w_->runner()->state(), RunController::State::Finished);
