@@ -19,10 +19,12 @@
 #include "app/canvas/palette.h"
 #include "app/canvas/port_item.h"
 #include "app/inspector/inspector.h"
+#include "app/maze/maze_view.h"
 #include "app/plots/learning_curve.h"
 #include "app/plots/probe_plot.h"
 #include "app/window/main_window.h"
 #include "nodes/register_all.h"
+#include "sims/maze2d/maze2d_world.h"
 #include "tests/support/app_window.h"
 #include "tests/support/run_helpers.h"
 
@@ -62,6 +64,17 @@ class WindowTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 20, 20000);
     QTRY_COMPARE(w.runner()->state(), RunController::State::Finished);
     QCOMPARE(w.plot()->rawGraph(0)->dataCount(), 20);
+    // The maze view's picture of the run shows layout 0's walls where they are: each wall's
+    // midpoint is dark.
+    const QImage m = w.mazeView()->toImage(900);
+    const QRectF plane = w.mazeView()->planeRect(m.size());
+    for (const maze2d::Wall& wall : maze2d::shippedLayout(0).walls) {
+      const Eigen::Vector2d mid = 0.5 * (wall.p1 + wall.p2);
+      const QPoint at(static_cast<int>(std::lround(plane.left() + (mid.x() + 1) / 2 * plane.width())),
+                      static_cast<int>(std::lround(plane.bottom() - (mid.y() + 1) / 2 * plane.height())));
+      const QColor c = m.pixelColor(at);
+      QVERIFY2(c.red() < 70 && c.green() < 70 && c.blue() < 70, qPrintable(c.name()));
+    }
   }
 
   void aRunCanBePausedAndSteppedByEpisode() {
