@@ -28,11 +28,11 @@
 namespace skygraph {
 namespace {
 
-constexpr long kFrom = 80;  // the checkpoint's episode
+constexpr long kFrom = 80;     // the checkpoint's episode
 constexpr long kEpisodes = 8;  // run after it
 
 struct Continued {
-  double mean = 0;   // over the kEpisodes episodes
+  double mean = 0;  // over the kEpisodes episodes
   double best = -1e9;
 };
 

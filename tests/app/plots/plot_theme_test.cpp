@@ -3,15 +3,17 @@
 // its text colour for the axes, so a plot never sits as a white box in a dark window.
 #include "app/plots/plot_theme.h"
 
-#include <QTest>
 #include <qcustomplot.h>
+
+#include <QTest>
 
 using namespace skygraph::app;
 
 namespace {
 
 int distance(const QColor& a, const QColor& b) {
-  return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
+  return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) +
+         std::abs(a.blue() - b.blue());
 }
 
 QPalette palette(const QColor& base, const QColor& text) {
@@ -51,7 +53,8 @@ class PlotThemeTest : public QObject {
       const QImage image = plot.toPixmap(300, 200).toImage();
       // The middle of the axis rect, away from the grid lines at 0.2 steps: the base colour.
       const QPoint inside(plot.xAxis->coordToPixel(0.5) + 7, plot.yAxis->coordToPixel(0.5) + 7);
-      QVERIFY2(distance(image.pixelColor(inside), base) < 6, qPrintable(image.pixelColor(inside).name()));
+      QVERIFY2(distance(image.pixelColor(inside), base) < 6,
+               qPrintable(image.pixelColor(inside).name()));
       // The left axis line: the text colour at 75 % over the base.
       const int x = plot.axisRect()->left();
       const QColor axis = image.pixelColor(x, plot.yAxis->coordToPixel(0.5) + 7);

@@ -30,7 +30,8 @@ class MazeSamplerTest : public QObject {
   void initTestCase() { registerAllNodes(registry_); }
 
   void valuesAndArrowsFollowQ() {
-    LoadResult r = loadGraphFile(SKYGRAPH_SOURCE_DIR "/graphs/tutorial/maze2d_radial.json", registry_);
+    LoadResult r =
+        loadGraphFile(SKYGRAPH_SOURCE_DIR "/graphs/tutorial/maze2d_radial.json", registry_);
     QVERIFY(r.ok());
     r.graph->resetAll();
     auto* loop = static_cast<EpisodeLoop*>(r.graph->find("loop"));

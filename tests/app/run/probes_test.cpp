@@ -26,10 +26,10 @@ class ProbesTest : public QObject {
     LoadResult r = loadGraphFile(SKYGRAPH_SOURCE_DIR "/graphs/maze2d/dcob.json", registry_);
     QVERIFY(r.ok());
     Probes p;
-    QVERIFY(p.add(*r.graph, "loop.time"));      // real
-    QVERIFY(p.add(*r.graph, "bf.size"));        // int
-    QVERIFY(p.add(*r.graph, "loop.time"));      // once only
-    QVERIFY(!p.add(*r.graph, "maze.state"));    // a vector
+    QVERIFY(p.add(*r.graph, "loop.time"));            // real
+    QVERIFY(p.add(*r.graph, "bf.size"));              // int
+    QVERIFY(p.add(*r.graph, "loop.time"));            // once only
+    QVERIFY(!p.add(*r.graph, "maze.state"));          // a vector
     QVERIFY(!p.add(*r.graph, "loop.episode_start"));  // a signal
     QVERIFY(!p.add(*r.graph, "learner.features"));    // an in-port
     QVERIFY(!p.add(*r.graph, "nobody.time"));
@@ -71,9 +71,11 @@ class ProbesTest : public QObject {
       QCOMPARE(x.size.label, QString("bf.size"));
       QCOMPARE(x.size.value, 64.0);  // the 8 x 8 grid
       // loop.time is the time within the episode: the axis adds the episodes before it.
-      QVERIFY(std::abs(x.time.time - (before[static_cast<size_t>(x.episode)] + x.time.value)) < 1e-9);
+      QVERIFY(std::abs(x.time.time - (before[static_cast<size_t>(x.episode)] + x.time.value)) <
+              1e-9);
       QVERIFY(x.time.value >= 0 && x.time.value <= before[static_cast<size_t>(x.episode) + 1] -
-                                                       before[static_cast<size_t>(x.episode)] + 1e-9);
+                                                       before[static_cast<size_t>(x.episode)] +
+                                                       1e-9);
       QCOMPARE(x.size.time, x.time.time);
     }
     QVERIFY2(episodes_read.size() >= 2, "samples from more than one episode");

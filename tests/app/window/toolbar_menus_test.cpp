@@ -37,7 +37,8 @@ class ToolbarMenusTest : public QObject {
     if (!top) return false;
     QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(top).center());
     QMenu* open = nullptr;
-    if (!QTest::qWaitFor([&] { return (open = qobject_cast<QMenu*>(QApplication::activePopupWidget())); }))
+    if (!QTest::qWaitFor(
+            [&] { return (open = qobject_cast<QMenu*>(QApplication::activePopupWidget())); }))
       return false;
     for (QAction* a : open->actions())
       if (a->text().remove('&') == item) {

@@ -42,8 +42,11 @@ struct DcobNodeTest : ::testing::Test {
     g = std::make_unique<Graph>(reg, 1);
     d = static_cast<DcobDriver*>(&g->add(reg.create("TestDcobDriver"), "d"));
     auto bf = reg.create("NGnet");
-    for (auto [name, value] : {std::pair{"min", "[0, 0]"}, {"max", "[2, 0]"}, {"counts", "[3, 1]"},
-                               {"noise_center", "0"}, {"noise_inverse_variance", "0"},
+    for (auto [name, value] : {std::pair{"min", "[0, 0]"},
+                               {"max", "[2, 0]"},
+                               {"counts", "[3, 1]"},
+                               {"noise_center", "0"},
+                               {"noise_inverse_variance", "0"},
                                {"noise_inverse_covariance", "0"}})
       ASSERT_EQ(bf->param(name)->set(Json::parse(value)), std::nullopt) << name;
     ASSERT_TRUE(bf->configure().empty());
@@ -51,9 +54,12 @@ struct DcobNodeTest : ::testing::Test {
     auto dcob = reg.create("DCOB");
     ASSERT_TRUE(dcob->configure().empty());
     g->add(std::move(dcob), "dcob");
-    for (auto [f, t] : {std::pair{"d.state", "bf.state"}, {"d.state", "dcob.state"},
-                        {"bf.features", "dcob.features"}, {"bf.bfs", "dcob.bfs"},
-                        {"d.step", "dcob.control_step"}, {"d.act", "dcob.execute"},
+    for (auto [f, t] : {std::pair{"d.state", "bf.state"},
+                        {"d.state", "dcob.state"},
+                        {"bf.features", "dcob.features"},
+                        {"bf.bfs", "dcob.bfs"},
+                        {"d.step", "dcob.control_step"},
+                        {"d.act", "dcob.execute"},
                         {"dcob.action_end", "d.ended"}})
       ASSERT_EQ(g->connect(f, t), std::nullopt) << f << " -> " << t;
     g->resetAll();
@@ -90,7 +96,8 @@ TEST_F(DcobNodeTest, AnActionOutsideTheSetStopsTheRunNamingIt) {
     FAIL() << "expected a RunFailure";
   } catch (const RunFailure& f) {
     EXPECT_EQ(f.moduleId(), "dcob");
-    EXPECT_NE(std::string(f.what()).find("action 3 is outside 0..2"), std::string::npos) << f.what();
+    EXPECT_NE(std::string(f.what()).find("action 3 is outside 0..2"), std::string::npos)
+        << f.what();
   }
 }
 

@@ -39,7 +39,8 @@ struct RadialNodeTest : ::testing::Test {
     g = std::make_unique<Graph>(reg, 1);
     d = static_cast<RadialDriver*>(&g->add(reg.create("TestRadialDriver"), "d"));
     g->add(reg.create(type), "radial");
-    for (auto [f, t] : {std::pair{"d.step", "radial.control_step"}, {execute_from, "radial.execute"},
+    for (auto [f, t] : {std::pair{"d.step", "radial.control_step"},
+                        {execute_from, "radial.execute"},
                         {"radial.action_end", "d.ended"}})
       ASSERT_EQ(g->connect(f, t), std::nullopt) << f << " -> " << t;
     g->resetAll();
@@ -77,7 +78,8 @@ TEST_F(RadialNodeTest, AnActionOutsideTheSetStopsTheRunNamingIt) {
     FAIL() << "expected a RunFailure";
   } catch (const RunFailure& f) {
     EXPECT_EQ(f.moduleId(), "radial");
-    EXPECT_NE(std::string(f.what()).find("action 16 is outside 0..15"), std::string::npos) << f.what();
+    EXPECT_NE(std::string(f.what()).find("action 16 is outside 0..15"), std::string::npos)
+        << f.what();
   }
 }
 

@@ -2,12 +2,11 @@
 // enough to reach its fit: 2 episodes of 0.5 s of random motions at dt = 5 ms are 100 control
 // steps each, and a sample needs the step before it, so 2 x 99 = 198 samples. The fit then
 // writes the BF file the -Dyn graphs read, over the 5-DoF state (11 + 2 * 5 = 21 values).
-#include "nodes/bf/dynamics_allocation_node.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "nodes/bf/dynamics_allocation_node.h"
 #include "tests/support/run_helpers.h"
 
 namespace skygraph {
@@ -17,7 +16,8 @@ namespace fs = std::filesystem;
 
 TEST(DynamicsAllocation, TwoShortEpisodesAreFittedAndSavedAsBfs) {
   const fs::path dir = test::freshDir("dynamics-allocation-fit");
-  Json g = Json::parse(test::readText(test::sourceDir() / "graphs/humanoid/collect/5dof_random.json"));
+  Json g =
+      Json::parse(test::readText(test::sourceDir() / "graphs/humanoid/collect/5dof_random.json"));
   for (Json& n : g["nodes"])
     if (n["id"] == "dyn") n["params"].update({{"units", 6}, {"max_iterations", 15}});
   std::ofstream(dir / "collect.json") << g.dump(1);
@@ -36,7 +36,8 @@ TEST(DynamicsAllocation, TwoShortEpisodesAreFittedAndSavedAsBfs) {
   const Json file = Json::parse(test::readText(dir / "run" / "dynamics_bfs.json"));
   EXPECT_EQ(file.at("allocation"), "dynamics");
   EXPECT_EQ(file.at("dimension"), 21);
-  EXPECT_NE(file.at("state").get<std::string>().find("5-DoF"), std::string::npos) << file.at("state");
+  EXPECT_NE(file.at("state").get<std::string>().find("5-DoF"), std::string::npos)
+      << file.at("state");
   ASSERT_FALSE(file.at("bfs").empty());
   for (const Json& b : file.at("bfs")) {
     EXPECT_EQ(b.at("mu").size(), 21u);

@@ -35,8 +35,11 @@ struct NGnetNodeTest : ::testing::Test {
     g = std::make_unique<Graph>(reg, 1);
     src = static_cast<StateSource*>(&g->add(reg.create("TestStateSource"), "src"));
     auto m = reg.create("NGnet");
-    for (auto [name, value] : {std::pair{"min", "[0, 0]"}, {"max", "[2, 0]"}, {"counts", "[3, 1]"},
-                               {"noise_center", "0"}, {"noise_inverse_variance", "0"},
+    for (auto [name, value] : {std::pair{"min", "[0, 0]"},
+                               {"max", "[2, 0]"},
+                               {"counts", "[3, 1]"},
+                               {"noise_center", "0"},
+                               {"noise_inverse_variance", "0"},
                                {"noise_inverse_covariance", "0"}})
       ASSERT_EQ(m->param(name)->set(Json::parse(value)), std::nullopt) << name;
     ASSERT_TRUE(m->configure().empty());

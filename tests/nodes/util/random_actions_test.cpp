@@ -38,7 +38,8 @@ struct RandomActionsTest : ::testing::Test {
     g = std::make_unique<Graph>(reg, 3);
     picker = static_cast<Picker*>(&g->add(reg.create("TestPicker"), "picker"));
     g->add(reg.create("RandomActions"), "random");
-    for (auto [f, t] : {std::pair{"picker.size", "random.size"}, {"picker.next", "random.next"},
+    for (auto [f, t] : {std::pair{"picker.size", "random.size"},
+                        {"picker.next", "random.next"},
                         {"random.action", "picker.action"}})
       ASSERT_EQ(g->connect(f, t), std::nullopt) << f << " -> " << t;
     g->resetAll();

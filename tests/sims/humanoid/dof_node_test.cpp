@@ -41,7 +41,8 @@ struct DoFNodeTest : ::testing::Test {
     ASSERT_EQ(dof->state_convention.set(Json(convention)), std::nullopt);
     ASSERT_EQ(g->connect("body.whole", "dof.whole_state"), std::nullopt);
     ASSERT_EQ(g->connect("body.u", "dof.command"), std::nullopt);
-    body->w = Eigen::VectorXd::LinSpaced(humanoid::kStateDim, 0.0, (humanoid::kStateDim - 1) / 100.0);
+    body->w =
+        Eigen::VectorXd::LinSpaced(humanoid::kStateDim, 0.0, (humanoid::kStateDim - 1) / 100.0);
     body->cmd = test::vec({0.4, -0.3});
     ASSERT_TRUE(dof->configure().empty());
     g->resetAll();
@@ -65,8 +66,8 @@ TEST_F(DoFNodeTest, TheCommandIsExpandedToTheCoupledJointsWithTheirSigns) {
 // representative joints 2 and 9, q_ND = (q_2, q_9) = values 15 and 22, dq_ND = values 32 and 39.
 TEST_F(DoFNodeTest, TheRepresentativeStateIsEq620) {
   build("representative");
-  EXPECT_TRUE(out("state").isApprox(test::vec({0.02, 0.03, 0.04, 0.05, 0.06, 0.15, 0.22, 0.07,
-                                               0.08, 0.09, 0.10, 0.11, 0.12, 0.32, 0.39}),
+  EXPECT_TRUE(out("state").isApprox(test::vec({0.02, 0.03, 0.04, 0.05, 0.06, 0.15, 0.22, 0.07, 0.08,
+                                               0.09, 0.10, 0.11, 0.12, 0.32, 0.39}),
                                     1e-15))
       << out("state").transpose();
   EXPECT_TRUE(out("joint_angles").isApprox(test::vec({0.15, 0.22}), 1e-15));

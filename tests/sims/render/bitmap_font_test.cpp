@@ -8,7 +8,9 @@
 namespace skygraph::render {
 namespace {
 
-Image blank(int w, int h) { return {w, h, std::vector<uint8_t>(static_cast<size_t>(w * h * 4), 0)}; }
+Image blank(int w, int h) {
+  return {w, h, std::vector<uint8_t>(static_cast<size_t>(w * h * 4), 0)};
+}
 
 bool set(const Image& im, int x, int y) {
   return im.rgba[(static_cast<size_t>(y) * im.width + x) * 4 + 3] == 255;
