@@ -256,7 +256,8 @@ def write_report(report, saved, rows):
                 f"{count('no-tests')} matched no test; score {killed}/{scored} = {score:.1f}%.\n\n")
         f.write("| mutant | file | fault | tests | outcome | s | run |\n|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write(f"| {r['name']} | `{r['file']}` | {r['why']} | `{r['tests']}` | {r['outcome']} "
+            tests = r["tests"].replace("|", "\\|")  # a table cell's | would end the cell
+            f.write(f"| {r['name']} | `{r['file']}` | {r['why']} | `{tests}` | {r['outcome']} "
                     f"| {r['seconds']} | {r['when']} |\n")
     return killed, scored, survived
 
