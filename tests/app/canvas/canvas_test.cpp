@@ -4,6 +4,7 @@
 #include <QLineEdit>
 #include <QPointer>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QTreeWidget>
 #include <QUndoStack>
@@ -510,10 +511,13 @@ void CanvasTest::fitAllShowsEverythingAndMinimapAppearsWhenNeeded() {
   QVERIFY(!view_->minimap()->isVisible());
 }
 
-// Writes the canvas of the tutorial graph to the file named by SKYGRAPH_CANVAS_PNG, to look at.
+// The canvas of the tutorial graph as a picture: written to the file named by
+// SKYGRAPH_CANVAS_PNG to look at (else to a temporary folder), and probed where things must be:
+// a linked port is filled with its type's colour, an unlinked one white.
 void CanvasTest::renderToPng() {
-  const QString out = qEnvironmentVariable("SKYGRAPH_CANVAS_PNG");
-  if (out.isEmpty()) QSKIP("set SKYGRAPH_CANVAS_PNG to write a picture of the canvas");
+  QTemporaryDir tmp;
+  QString out = qEnvironmentVariable("SKYGRAPH_CANVAS_PNG");
+  if (out.isEmpty()) out = tmp.filePath("canvas.png");
   QFile f(QStringLiteral(SKYGRAPH_SOURCE_DIR "/graphs/tutorial/chain_walk.json"));
   QVERIFY(f.open(QIODevice::ReadOnly));
   Json j = Json::parse(f.readAll().toStdString());
@@ -534,6 +538,26 @@ void CanvasTest::renderToPng() {
   QCOMPARE(refused.count(), 1);
   QTest::qWait(50);
   QVERIFY(view_->grab().save(out));
+  const QImage shot = view_->viewport()->grab().toImage();
+  auto colorDistance = [](const QColor& a, const QColor& b) {
+    return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
+  };
+  // A port's mark has a radius of 5 scene units; an unlinked one is a white ring around a dot of
+  // 0.45 of it in its colour. Probed at its centre and at 0.72 of the radius (learner.state is
+  // left out: the refused drag ended on it, and its refusal is drawn there).
+  auto ring = [&](const char* label) {
+    return viewPos(scene_->portItem(label)->anchor() + QPointF(0.72 * 5.0, 0));
+  };
+  for (const char* linked : {"walk.state", "walk.reward", "loop.control_step"}) {
+    const QColor c = shot.pixelColor(portPos(linked)), r = shot.pixelColor(ring(linked));
+    const QColor want = scene_->portItem(linked)->color();
+    QVERIFY2(colorDistance(c, want) < 40 && colorDistance(r, want) < 40,
+             qPrintable(QString(linked) + " " + c.name() + " " + r.name() + " " + want.name()));
+  }
+  const QColor dot = shot.pixelColor(portPos("loop.return")), white = shot.pixelColor(ring("loop.return"));
+  QVERIFY2(colorDistance(dot, scene_->portItem("loop.return")->color()) < 40, qPrintable(dot.name()));
+  // At this zoom the ring is a pixel or two wide and blends at its edges: near white, far from the dot.
+  QVERIFY2(white.lightness() > 200 && colorDistance(white, dot) > 150, qPrintable(white.name()));
   // Closer in, the rest of the graph is in the minimap.
   view_->setZoom(1.8, portPos("learner.state"));
   QTest::qWait(50);
