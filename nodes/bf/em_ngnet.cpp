@@ -1,5 +1,7 @@
 #include "nodes/bf/em_ngnet.h"
 
+#include "nodes/bf/covariance_floor.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -66,6 +68,15 @@ void validateInput(const EmNGnetData& data, const EmNGnetSpec& spec, const Unifo
     fail("deletion_threshold must be in [0, 1)");
   }
   if (!(spec.ridge > 0.0) || !std::isfinite(spec.ridge)) fail("ridge must be > 0");
+  if (!(spec.covariance_floor > 0.0) || !std::isfinite(spec.covariance_floor)) {
+    fail("covariance_floor must be > 0");
+  }
+  if (!(spec.max_condition >= 1.0) || !std::isfinite(spec.max_condition)) {
+    fail("max_condition must be >= 1");
+  }
+  if (!(spec.constant_spread > 0.0 && spec.constant_spread <= 1.0)) {
+    fail("constant_spread must be in (0, 1]");
+  }
   if (!(spec.weight_cutoff >= 0.0 && spec.weight_cutoff < 1.0)) {
     fail("weight_cutoff must be in [0, 1)");
   }
@@ -149,12 +160,19 @@ class Trainer {
 };
 
 void Trainer::standardize(const EmNGnetData& data) {
-  auto column_stats = [](const MatrixXd& m, VectorXd& mean, VectorXd& scale) {
+  const double constant_spread = spec_.constant_spread;
+  auto column_stats = [constant_spread](const MatrixXd& m, VectorXd& mean, VectorXd& scale) {
     mean = m.colwise().mean().transpose();
     scale.resize(m.cols());
     for (Index j = 0; j < m.cols(); ++j) {
-      const double sd = std::sqrt((m.col(j).array() - mean(j)).square().mean());
-      scale(j) = sd > 0.0 ? sd : 1.0;
+      scale(j) = std::sqrt((m.col(j).array() - mean(j)).square().mean());
+    }
+    const double widest = scale.size() > 0 ? scale.maxCoeff() : 0.0;
+    // See EmNGnetSpec::constant_spread; all constant: any common scale will do.
+    if (widest > 0.0) {
+      scale = scale.cwiseMax(constant_spread * widest);
+    } else {
+      scale.setOnes();
     }
   };
   column_stats(data.x, x_mean_, x_scale_);
@@ -235,9 +253,7 @@ Trainer::Prepared Trainer::prepare() const {
                     0.5 * (static_cast<double>(dx_) * kLog2Pi + log_det) -
                     0.5 * static_cast<double>(dy_) * (kLog2Pi + std::log(u.s2));
     p.half_inv_s2(j) = 0.5 / u.s2;
-    // tr Sigma^-1 = |L^-1|_F^2
-    p.penalty -= 0.5 * spec_.ridge *
-                 (p.linv.back().squaredNorm() + (u.w.squaredNorm() + 1.0) / u.s2);
+    p.penalty -= 0.5 * spec_.ridge * (u.w.squaredNorm() + 1.0) / u.s2;
   }
   return p;
 }
@@ -357,10 +373,8 @@ void Trainer::mStep() {
     if (!(w > 0.0)) continue;
     Unit& u = units_[j];
     u.mu = g.block(0, dt_ - 1, dx_, 1) / w;
-    MatrixXd s = g.topLeftCorner(dx_, dx_) - w * u.mu * u.mu.transpose();
-    s.diagonal().array() += ridge;
-    s /= w;
-    u.sigma = 0.5 * (s + s.transpose());
+    const MatrixXd s = (g.topLeftCorner(dx_, dx_) - w * u.mu * u.mu.transpose()) / w;
+    u.sigma = flooredCovariance(s, spec_.covariance_floor, spec_.max_condition);
 
     const MatrixXd gxx = g.topLeftCorner(dt_, dt_);
     const auto h = g.block(dt_, 0, dy_, dt_);  // sum r y xt^T
@@ -386,8 +400,11 @@ void Trainer::divide(std::size_t k) {
   const double two_over_pi = 2.0 / 3.14159265358979323846;
   Unit child = units_[k];
   const VectorXd offset = std::sqrt(two_over_pi * lambda) * v;
-  MatrixXd sigma = units_[k].sigma - (two_over_pi * lambda) * (v * v.transpose());
-  sigma = 0.5 * (sigma + sigma.transpose());
+  // The narrowed covariance stays within the floor, so the next phase starts from a model EM
+  // may reach (its objective never drops below the division's).
+  const MatrixXd sigma =
+      flooredCovariance(units_[k].sigma - (two_over_pi * lambda) * (v * v.transpose()),
+                        spec_.covariance_floor, spec_.max_condition);
   units_[k].mu += offset;
   units_[k].sigma = sigma;
   child.mu -= offset;

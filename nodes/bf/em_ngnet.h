@@ -16,7 +16,7 @@ namespace skygraph::bf {
 // Probabilistic model, with xt = [x; u; 1] and W_k = [A_k b_k]:
 //   P(x, y, k | u) = (1/K) G(x; mu_k, Sigma_k) N(y; W_k xt, sigma_k^2 I).
 // Training works on standardized data (x and u per dimension, y by one common scale), so ridge
-// is dimensionless; everything in the result is in the caller's units.
+// and the covariance floor are dimensionless; everything in the result is in the caller's units.
 struct EmNGnetSpec {
   int units = 0;           // K, the number of BFs wanted (>= 1)
   int initial_units = 0;   // K0 in [1, K] picked k-means++ style from the data; 0 means K
@@ -25,10 +25,23 @@ struct EmNGnetSpec {
   double tolerance = 1e-6;    // a phase has converged when |dJ| <= tolerance * max(|J|, 1)
   // A unit whose posterior weight sum_i P(k|i) is below deletion_threshold * N is deleted.
   double deletion_threshold = 1e-3;
-  // Regularizing priors (standardized units), so the M-step stays well posed:
-  //   -ridge/2 * (tr Sigma_k^-1 + (|W_k|_F^2 + 1) / sigma_k^2) is added to the log-likelihood,
-  // which gives Sigma_k = (S_k + ridge I) / w_k and a ridge regression for W_k.
+  // A regularizing prior (standardized units), so the M-step for W_k and sigma_k^2 stays well
+  // posed: -ridge/2 * (|W_k|_F^2 + 1) / sigma_k^2 is added to the log-likelihood, which gives a
+  // ridge regression for W_k.
   double ridge = 1e-5;
+  // Every Sigma_k, in standardized units, has eigenvalues >= covariance_floor and a condition
+  // number <= max_condition; the M-step is the exact maximizer over those covariances
+  // (flooredCovariance). Neither depends on the unit's weight, so a heavy unit whose members lie
+  // on a subspace (a quaternion's unit norm) keeps a BF at least sqrt(covariance_floor) = 1% of
+  // the data's spread wide in every direction.
+  double covariance_floor = 1e-4;
+  double max_condition = 1e4;
+  // A state dimension whose standard deviation is below constant_spread times the largest one's
+  // is standardized by that scale instead of its own: a (near-)constant dimension, such as the
+  // lateral motion of a robot that moves in its sagittal plane, holds only rounding noise, and
+  // dividing by it would make the BFs resolve that noise. So every result covariance, in the
+  // caller's units, has a condition number <= max_condition / constant_spread^2 (1e10).
+  double constant_spread = 1e-3;
   // Posteriors P(k|i) below this are dropped (speed for large K): the M-step ignores them, and
   // between full E-steps (every 10th iteration and before every manipulation) only the kept
   // (unit, sample) pairs are re-evaluated, an exact EM step of the posteriors restricted to them.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -13,6 +14,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -363,6 +365,120 @@ TEST(EmNGnet, PredictIsEq29WithNGnetFeatures) {
                std::invalid_argument);
 }
 
+// What the reader of a BF file and NGnet demand of every covariance, and the bound the spec
+// promises: symmetric, positive definite, condition <= max_condition / constant_spread^2.
+void expectUsableBfs(const EmNGnetResult& r, const EmNGnetSpec& spec, const std::string& what) {
+  EXPECT_TRUE(skygraph::bf::validate(r.bfs).empty()) << what << ": " << skygraph::bf::validate(r.bfs).front();
+  const double bound = spec.max_condition / (spec.constant_spread * spec.constant_spread);
+  for (std::size_t k = 0; k < r.bfs.size(); ++k) {
+    const Eigen::MatrixXd& s = r.bfs[k].sigma;
+    EXPECT_EQ(s, s.transpose()) << what << ", BF " << k;
+    const Eigen::VectorXd e =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s, Eigen::EigenvaluesOnly).eigenvalues();
+    EXPECT_GT(e.minCoeff(), 0.0) << what << ", BF " << k;
+    EXPECT_LE(e.maxCoeff() / e.minCoeff(), bound * (1 + 1e-9)) << what << ", BF " << k;
+  }
+}
+
+// Smallest eigenvalue of a BF's covariance in units of the data's per-dimension spread `sd`.
+double smallestStandardized(const skygraph::bf::Gaussian& g, const Eigen::VectorXd& sd) {
+  const Eigen::MatrixXd s = sd.cwiseInverse().asDiagonal() * g.sigma * sd.cwiseInverse().asDiagonal();
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s, Eigen::EigenvaluesOnly).eigenvalues()(0);
+}
+
+Eigen::VectorXd columnSpread(const Eigen::MatrixXd& m) {
+  const Eigen::RowVectorXd mean = m.colwise().mean();
+  return (m.rowwise() - mean).array().square().colwise().mean().sqrt().transpose();
+}
+
+// x on the plane x_3 = x_1 - 2 x_2 in 3-D, as the humanoid's quaternion lies on its unit sphere;
+// y = a piecewise linear function of x_1.
+EmNGnetData onAPlane(int n, unsigned seed) {
+  std::mt19937 g(seed);
+  std::uniform_real_distribution<double> ux(-1.0, 1.0);
+  EmNGnetData d;
+  d.x.resize(n, 3);
+  d.y.resize(n, 1);
+  for (int i = 0; i < n; ++i) {
+    const double a = ux(g), b = ux(g);
+    d.x.row(i) << a, b, a - 2.0 * b;
+    d.y(i, 0) = a < 0 ? -a : 2.0 * a;
+  }
+  return d;
+}
+
+TEST(EmNGnet, DataOnASubspaceGivesPositiveDefiniteCovariancesWhateverTheWeight) {
+  // Before the floor, Sigma = (S + ridge I) / w: the plane's normal got ridge / w, 5e-10 of the
+  // data's variance for one unit over 20000 samples, and less the heavier the unit.
+  EmNGnetSpec spec;
+  spec.units = 1;
+  std::vector<double> floors;
+  for (int n : {500, 20000}) {
+    const EmNGnetData d = onAPlane(n, 31);
+    const EmNGnetResult r = skygraph::bf::trainEmNGnet(d, spec, uniformFrom(32));
+    expectUsableBfs(r, spec, "n = " + std::to_string(n));
+    floors.push_back(smallestStandardized(r.bfs[0], columnSpread(d.x)));
+    EXPECT_GE(floors.back(), spec.covariance_floor * (1 - 1e-9)) << "n = " << n;
+  }
+  // The floor is a property of the data's shape, not of how many samples the unit holds.
+  // Measured: 1e-4 (the floor) for both; before it, ridge / w: 2e-8 and 5e-10.
+  EXPECT_NEAR(floors[0] / floors[1], 1.0, 1e-6);
+  // Several units on the plane, with divisions.
+  EmNGnetSpec many;
+  many.units = 6;
+  many.initial_units = 2;
+  const EmNGnetData d = onAPlane(6000, 33);
+  const EmNGnetResult r = skygraph::bf::trainEmNGnet(d, many, uniformFrom(34));
+  ASSERT_EQ(r.bfs.size(), 6u);
+  expectUsableBfs(r, many, "6 units");
+  const Eigen::VectorXd sd = columnSpread(d.x);
+  for (const auto& g : r.bfs) EXPECT_GE(smallestStandardized(g, sd), many.covariance_floor * (1 - 1e-9));
+  EXPECT_LE(worstPhaseDecrease(r), 1e-9);  // the floored M-step is still an exact EM step
+}
+
+// x_1 spread over [0, 1e4] and x_2 constant (exactly, or up to noise of 1e-12, like the lateral
+// motion of a robot that moves in its sagittal plane).
+EmNGnetData withAConstantDimension(int n, double noise, unsigned seed) {
+  std::mt19937 g(seed);
+  std::uniform_real_distribution<double> ux(0.0, 1e4);
+  std::normal_distribution<double> nz(0.0, 1.0);
+  EmNGnetData d;
+  d.x.resize(n, 2);
+  d.y.resize(n, 1);
+  for (int i = 0; i < n; ++i) {
+    const double a = ux(g);
+    d.x.row(i) << a, 0.3 + noise * nz(g);
+    d.y(i, 0) = std::sin(a * 1e-3);
+  }
+  return d;
+}
+
+TEST(EmNGnet, AConstantDimensionGivesPositiveDefiniteCovariances) {
+  // Before: the exactly constant dimension was standardized by 1 (its variance floor ridge / w
+  // against 3e5 along x_1) and the near-constant one by its own 1e-12 (its variance back in the
+  // caller's units ~1e-25): both singular (measured eigenvalue ratios 1e-42 and 1e-30).
+  // Now: condition 1.3e9 for both.
+  for (double noise : {0.0, 1e-12}) {
+    const EmNGnetData d = withAConstantDimension(4000, noise, 41);
+    EmNGnetSpec spec;
+    spec.units = 4;
+    spec.initial_units = 2;
+    const EmNGnetResult r = skygraph::bf::trainEmNGnet(d, spec, uniformFrom(42));
+    ASSERT_EQ(r.bfs.size(), 4u);
+    const std::string what = "noise " + std::to_string(noise);
+    expectUsableBfs(r, spec, what);
+    // Flat along x_2: the BFs are at least 1% of constant_spread times x_1's spread wide there,
+    // far wider than the dimension's own spread, so they do not resolve its noise.
+    const double sd1 = columnSpread(d.x)(0);
+    for (const auto& g : r.bfs)
+      EXPECT_GE(std::sqrt(g.sigma(1, 1)), 0.01 * spec.constant_spread * sd1 * (1 - 1e-9)) << what;
+    EXPECT_LE(worstPhaseDecrease(r), 1e-9) << what;
+    // And the fit is as good as before. Measured RMSE 0.0968 for both (before: 0.0993 and
+    // 0.0972, with singular covariances).
+    EXPECT_LT(rmse(r, d), 0.15) << what;
+  }
+}
+
 TEST(EmNGnet, BadInputsThrowNamingTheProblem) {
   const EmNGnetData good = switched2dData(200, 0.05, 19);
   EmNGnetSpec spec;
@@ -398,6 +514,15 @@ TEST(EmNGnet, BadInputsThrowNamingTheProblem) {
   EmNGnetSpec ridge = spec;
   ridge.ridge = 0.0;
   EXPECT_NE(train(good, ridge).find("ridge"), std::string::npos);
+  EmNGnetSpec floor = spec;
+  floor.covariance_floor = 0.0;
+  EXPECT_NE(train(good, floor).find("covariance_floor"), std::string::npos);
+  EmNGnetSpec condition = spec;
+  condition.max_condition = 0.5;
+  EXPECT_NE(train(good, condition).find("max_condition"), std::string::npos);
+  EmNGnetSpec spread = spec;
+  spread.constant_spread = 0.0;
+  EXPECT_NE(train(good, spread).find("constant_spread"), std::string::npos);
   EXPECT_NE(thrownMessage([&] { skygraph::bf::trainEmNGnet(good, spec, UniformSource{}); })
                 .find("uniform"),
             std::string::npos);
