@@ -129,12 +129,19 @@ int main(int argc, char** argv) {
   };
   if (cli.isSet(episodes)) {
     auto* runner = window.runner();
+    // A module that cannot start is a problem of the graph, like one the loader finds.
+    bool cannot_start = false;
+    QObject::connect(runner, &skygraph::app::RunController::preparationFailed, &app,
+                     [&](const QString& why) {
+                       std::fprintf(stderr, "skygraph: the graph cannot run: %s\n", qPrintable(why));
+                       cannot_start = true;
+                     });
     QObject::connect(runner, &skygraph::app::RunController::stateChanged, &app,
                      [&](skygraph::app::RunController::State s) {
                        if (s == skygraph::app::RunController::State::Finished)
                          QTimer::singleShot(300, &app, finish);  // let the last plot update land
                        if (s == skygraph::app::RunController::State::Failed) {
-                         code = 3;
+                         code = cannot_start ? 2 : 3;
                          QTimer::singleShot(0, &app, finish);
                        }
                      });

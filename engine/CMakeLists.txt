@@ -8,6 +8,7 @@ add_library(skygraph_engine
   core/link_check.cpp
   core/registry.cpp
   core/graph.cpp
+  core/cancel_check.cpp
   file/json_source.cpp
   file/problems.cpp
   file/graph_file.cpp

@@ -5,6 +5,7 @@ add_library(skygraph_nodes
   bf/ngnet_node.cpp
   bf/bf_file.cpp
   bf/spring_damper.cpp
+  bf/spring_damper_cache.cpp
   bf/covariance_floor.cpp
   bf/em_ngnet.cpp
   bf/dynamics_allocation_node.cpp

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "app/run/vector_state.h"
+#include "engine/core/cancel_check.h"
 #include "engine/core/run_failure.h"
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
@@ -62,11 +63,6 @@ QString RunController::load(LoadResult r, const QString& label, std::uint64_t se
   EpisodeLoop* loop = nullptr;
   for (const auto& m : r.graph->modules())
     if (auto* l = dynamic_cast<EpisodeLoop*>(m.get())) loop = l;
-  try {
-    r.graph->resetAll();
-  } catch (const RunFailure& f) {
-    return QString("module '%1': %2").arg(QString::fromStdString(f.moduleId()), f.what());
-  }
   graph_ = std::move(r.graph);
   loop_ = loop;
   frozen_ = std::move(r.frozen);
@@ -87,9 +83,27 @@ QString RunController::load(LoadResult r, const QString& label, std::uint64_t se
   settle_request_ = false;
   updateAttention();
   run_wall_start_ = now();
-  setState(State::Paused);
+  cancel_.store(false);
+  setState(State::Preparing);
   thread_ = std::thread([this] { threadMain(); });
   return {};
+}
+
+bool RunController::prepare() {
+  QString why;
+  try {
+    graph_->resetAll();
+    return true;
+  } catch (const RunFailure& f) {
+    why = QString("module '%1': %2").arg(QString::fromStdString(f.moduleId()), f.what());
+  }
+  std::unique_lock lock(mutex_);
+  if (quit_) return false;  // stopped while preparing: the failure is the cancellation
+  // The reason first: a listener to the state finds it given when Failed arrives.
+  deliver([this, why] { Q_EMIT preparationFailed(why); });
+  setState(State::Failed);
+  while (!quit_) wake_.wait(lock);
+  return false;
 }
 
 void RunController::setState(State s) {
@@ -132,9 +146,15 @@ void RunController::stop() {
     quit_ = true;
     updateAttention();
     if (loop_) loop_->requestStop();
+    cancel_.store(true);  // a preparation gives up within milliseconds
     wake_.notify_all();
   }
   if (thread_.joinable()) thread_.join();
+  {
+    // Asked of this graph while it was preparing and never served: not for the next one.
+    std::lock_guard lock(mutex_);
+    inspections_.clear();
+  }
   recorder_.reset();  // before the graph it listens to
   ++generation_;
   if (graph_ && listener_) graph_->removeListener(listener_.get());
@@ -146,7 +166,9 @@ void RunController::stop() {
 void RunController::inspect(std::function<void(Graph&)> f) {
   std::unique_lock lock(mutex_);
   if (!graph_) return;
-  if (!thread_.joinable() || state_.load() != State::Running) {
+  const State now_state = state_.load();
+  if (!thread_.joinable() ||
+      (now_state != State::Running && now_state != State::Preparing && !sampling_)) {
     // The engine thread waits in waitWhilePaused() with the mutex released; holding it here
     // keeps it waiting while we read.
     f(*graph_);
@@ -154,6 +176,7 @@ void RunController::inspect(std::function<void(Graph&)> f) {
   }
   inspections_.push_back(std::move(f));
   updateAttention();
+  wake_.notify_all();  // a paused engine thread serves it when it is done sampling
 }
 
 void RunController::sampleSettled() {
@@ -166,10 +189,19 @@ void RunController::sampleSettled() {
   wake_.notify_all();
 }
 
-void RunController::serviceSettleRequest() {
-  if (!settle_request_) return;
+bool RunController::serviceSettleRequest(std::unique_lock<std::mutex>& lock) {
+  if (!settle_request_) return false;
   settle_request_ = false;
-  if (sampler_ && loop_) sampler_(*graph_, *loop_, true);
+  if (!sampler_ || !loop_) return false;
+  // Drawing the robot takes long (the first frame makes the renderer: hundreds of ms), so the
+  // lock is let go meanwhile and the GUI's calls do not wait for it; inspect() queues while the
+  // graph is being read here.
+  sampling_ = true;
+  lock.unlock();
+  sampler_(*graph_, *loop_, true);
+  lock.lock();
+  sampling_ = false;
+  return true;
 }
 
 void RunController::post(StructureChange change) {
@@ -181,7 +213,8 @@ void RunController::waitWhilePaused(std::unique_lock<std::mutex>& lock) {
     setState(State::Paused);
     for (auto& f : inspections_) f(*graph_);
     inspections_.clear();
-    serviceSettleRequest();
+    // Sampled without the lock: what was asked meanwhile is looked at before waiting.
+    if (serviceSettleRequest(lock)) continue;
     wake_.wait(lock);
   }
   if (!quit_) setState(State::Running);
@@ -221,6 +254,8 @@ void RunController::safePoint() {
 
 void RunController::threadMain() {
   clearUpperVectorState();
+  setCancelCheck([this] { return cancel_.load(); });
+  if (!prepare()) return;
   for (;;) {
     {
       std::unique_lock lock(mutex_);
@@ -238,7 +273,9 @@ void RunController::threadMain() {
       std::unique_lock lock(mutex_);
       mode_ = Mode::Pause;
       while (!quit_) {
-        serviceSettleRequest();
+        for (auto& f : inspections_) f(*graph_);
+        inspections_.clear();
+        if (serviceSettleRequest(lock)) continue;
         wake_.wait(lock);
       }
       return;
@@ -255,6 +292,7 @@ void RunController::threadMain() {
       in_episode_ = false;
     } catch (const RunFailure& f) {
       in_episode_ = false;
+      if (cancel_.load()) return;  // stopped in beginRun()'s reset: nothing failed
       const QString msg = QString("episode %1: module '%2': %3")
                               .arg(done_.load())
                               .arg(QString::fromStdString(f.moduleId()), f.what());

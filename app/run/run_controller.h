@@ -1,7 +1,8 @@
 // Runs a graph on its own thread for the app: run, pause, step one episode or one action,
 // stop, and the speed (flat out, or simulated time at a multiple of real time). The engine thread
 // and the GUI meet only here: commands go in through a mutex-guarded state, results come out as
-// queued signals.
+// queued signals. A loaded graph is prepared (reset: BF allocations take seconds) on the engine
+// thread too, so the window never waits for it.
 #pragma once
 
 #include <QObject>
@@ -24,13 +25,17 @@ class RunController : public QObject {
   Q_OBJECT
 
  public:
-  enum class State { Idle, Running, Paused, Finished, Failed };
+  // Preparing: loaded, its modules being reset on the engine thread; Paused once ready.
+  enum class State { Idle, Preparing, Running, Paused, Finished, Failed };
 
   explicit RunController(const NodeRegistry& registry, QObject* parent = nullptr);
   ~RunController() override;
 
   // Loads `graph` (the engine format) and prepares a run of up to `episodes` episodes, paused.
-  // Returns the loader's problems as text, empty on success.
+  // Returns the loader's problems as text, empty on success; the preparation goes on on the
+  // engine thread (state Preparing), and a module that cannot reset is reported by
+  // preparationFailed (state Failed). Run, step and inspect may be asked for meanwhile: they
+  // happen once it is ready.
   QString load(const Json& graph, const QString& label, const QString& dir, std::uint64_t seed,
                long episodes);
   // The same for a graph the loader has built already (without problems).
@@ -77,6 +82,8 @@ class RunController : public QObject {
                        double sim_time, double wall_time);
   void graphEvent(const QString& json);
   void failed(const QString& message);
+  // The loaded graph cannot start: a module's reset failed ("module 'id': why").
+  void preparationFailed(const QString& message);
   void stateChanged(skygraph::app::RunController::State state);
   // The run records itself in `dir` (emitted once its files are there).
   void recording(const QString& dir);
@@ -86,11 +93,14 @@ class RunController : public QObject {
  private:
   enum class Mode { Pause, Run, Episode, Action };
   void threadMain();
+  // Engine thread, first thing: resets the loaded graph; false when it failed or was stopped.
+  bool prepare();
   void safePoint();
   void setState(State s);
   void waitWhilePaused(std::unique_lock<std::mutex>& lock);
   void updateAttention();  // with mutex_ held
-  void serviceSettleRequest();  // engine thread, with mutex_ held
+  // Engine thread, with `lock` on mutex_ held (let go while it draws); whether it sampled.
+  bool serviceSettleRequest(std::unique_lock<std::mutex>& lock);
   // Engine thread. Before the first episode: the run starts from the state `skygraph-run` would
   // start from (seeded, reset) and, when recording, makes its run directory.
   void beginRun();
@@ -123,6 +133,7 @@ class RunController : public QObject {
   template <class F>
   void deliver(F&& f);
   std::atomic<bool> attention_{true};  // whether a safe point must take the lock
+  std::atomic<bool> cancel_{false};     // stop() asks a preparation on the engine thread to give up
   Sampler sampler_;
 
   std::mutex mutex_;
@@ -130,6 +141,7 @@ class RunController : public QObject {
   Mode mode_ = Mode::Pause;
   bool quit_ = false;
   bool settle_request_ = false;
+  bool sampling_ = false;  // the engine thread reads the graph without holding mutex_
   long action_mark_ = 0;
   bool in_episode_ = false;  // guarded by mutex_ where it matters: read while the engine waits
   std::vector<std::function<void(Graph&)>> inspections_;

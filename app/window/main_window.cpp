@@ -134,6 +134,10 @@ MainWindow::MainWindow(const NodeRegistry& registry, Options options, QWidget* p
     status_->setText(tr("Run failed: %1").arg(msg));
     addProblem(tr("run: %1").arg(msg));
   });
+  connect(runner_, &RunController::preparationFailed, this, [this](const QString& msg) {
+    status_->setText(tr("The graph cannot run yet: see Problems."));
+    addProblem(msg);
+  });
 
   QSettings s;
   bool placed = false;
@@ -1052,7 +1056,8 @@ void MainWindow::onRobotPresence(bool present) {
 bool MainWindow::runGoing() const {
   if (preview_) return false;  // a preview shows the graph; edits go into the next run
   const auto s = runner_->state();
-  return s == RunController::State::Running || s == RunController::State::Paused;
+  return s == RunController::State::Running || s == RunController::State::Paused ||
+         s == RunController::State::Preparing;
 }
 
 void MainWindow::forwardEdits() {
@@ -1144,13 +1149,26 @@ void MainWindow::onEpisode(long episode, double ret, long steps, long actions, d
 }
 
 void MainWindow::onRunState(RunController::State s) {
-  run_->setEnabled(s != RunController::State::Running);
-  pause_->setEnabled(s == RunController::State::Running);
-  stop_->setEnabled(!preview_ &&
-                    (s == RunController::State::Running || s == RunController::State::Paused));
-  step_episode_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
-  step_action_->setEnabled(s != RunController::State::Running && s != RunController::State::Finished);
-  if (s == RunController::State::Finished) status_->setText(tr("Run finished."));
+  using State = RunController::State;
+  const bool preparing = s == State::Preparing;
+  // While the graph is prepared on the engine thread, Run waits for it (a run asked for before
+  // starts when it is ready).
+  run_->setEnabled(s != State::Running && !preparing);
+  pause_->setEnabled(s == State::Running);
+  stop_->setEnabled(!preview_ && (s == State::Running || s == State::Paused || preparing));
+  step_episode_->setEnabled(s != State::Running && s != State::Finished && !preparing);
+  step_action_->setEnabled(s != State::Running && s != State::Finished && !preparing);
+  const QString name =
+      doc_->path().isEmpty() ? tr("the graph") : QFileInfo(doc_->path()).fileName();
+  if (preparing) {
+    status_->setText(tr("Preparing %1 (its modules start: BF allocations take a few seconds)...")
+                         .arg(name));
+    preparing_shown_ = true;
+  } else if (preparing_shown_) {
+    preparing_shown_ = false;
+    if (s == State::Paused) status_->setText(tr("%1 is ready to run.").arg(name));
+  }
+  if (s == State::Finished) status_->setText(tr("Run finished."));
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

@@ -170,6 +170,7 @@ class MainWindow : public QMainWindow {
   QString theme_ = "light";
   bool from_engine_ = false;  // while the document takes in a change the engine made
   QString last_error_;
+  bool preparing_shown_ = false;  // the status says the graph is being prepared
   QString last_run_dir_;
   QAction* record_ = nullptr;
   QAction* open_run_folder_ = nullptr;

@@ -3,9 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/core/cancel_check.h"
 #include "engine/core/graph.h"
 #include "nodes/bf/bf_file.h"
-#include "nodes/bf/spring_damper.h"
+#include "nodes/bf/spring_damper_cache.h"
 
 namespace skygraph {
 
@@ -80,12 +81,16 @@ std::vector<bf::Gaussian> NGnetNode::allocate() {
     sd.min = min();
     sd.max = max();
     try {
-      const bf::SpringDamperResult r = bf::springDamperAllocation(sd, [this] { return rng().uniform(); });
+      const bf::SpringDamperResult r = bf::cachedSpringDamperAllocation(
+          sd, [this] { return rng().uniform(); },
+          [] { return cancelRequested(); });
       if (!r.converged)
         warn("the spring-damper allocation stopped after " + std::to_string(r.iterations) +
              " iterations before it settled");
       return bf::springDamperGaussians(r, sigma_factor());
     } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    } catch (const bf::AllocationCancelled& e) {
       fail(e.what());
     }
   }

@@ -13,6 +13,8 @@ namespace {
 // Verlet-list skin as a fraction of r, and the share of it used before a rebuild.
 constexpr double kSkin = 0.3;
 constexpr double kSkinUse = 0.9;
+// Iterations between two polls of the cancel check (K = 600, D = 7: about 5 ms).
+constexpr int kCancelEvery = 64;
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("springDamperAllocation: " + what);
@@ -78,17 +80,17 @@ double automaticRadius(const SpringDamperSpec& spec) {
 }  // namespace
 
 SpringDamperResult springDamperAllocation(const SpringDamperSpec& spec,
-                                          const UniformSource& uniform) {
+                                          const UniformSource& uniform,
+                                          const CancelCheck& cancelled) {
+  return springDamperRelax(spec, springDamperStart(spec, uniform), cancelled);
+}
+
+Eigen::MatrixXd springDamperStart(const SpringDamperSpec& spec, const UniformSource& uniform) {
   validate(spec);
   const Eigen::Index dim = spec.min.size();
-  const Eigen::Index k_count = spec.count;
-
-  Eigen::Index first_bounded = 0;
-  while (spec.min(first_bounded) == spec.max(first_bounded)) ++first_bounded;
-
   // Line 1. Column i is sphere i, so the pair loop reads contiguous memory.
-  Eigen::MatrixXd pos(dim, k_count);
-  for (Eigen::Index i = 0; i < k_count; ++i) {
+  Eigen::MatrixXd pos(dim, spec.count);
+  for (Eigen::Index i = 0; i < spec.count; ++i) {
     for (Eigen::Index d = 0; d < dim; ++d) {
       const double u = uniform();
       if (!(u >= 0.0 && u <= 1.0)) {
@@ -99,6 +101,24 @@ SpringDamperResult springDamperAllocation(const SpringDamperSpec& spec,
       pos(d, i) = spec.min(d) + u * (spec.max(d) - spec.min(d));
     }
   }
+  return pos;
+}
+
+SpringDamperResult springDamperRelax(const SpringDamperSpec& spec, const Eigen::MatrixXd& centers,
+                                     const CancelCheck& cancelled) {
+  validate(spec);
+  const Eigen::Index dim = spec.min.size();
+  const Eigen::Index k_count = spec.count;
+  if (centers.rows() != dim || centers.cols() != k_count) {
+    fail("the initial centers are " + std::to_string(centers.rows()) + "x" +
+         std::to_string(centers.cols()) + ", expected " + std::to_string(dim) + "x" +
+         std::to_string(k_count));
+  }
+
+  Eigen::Index first_bounded = 0;
+  while (spec.min(first_bounded) == spec.max(first_bounded)) ++first_bounded;
+
+  Eigen::MatrixXd pos = centers;
   Eigen::MatrixXd vel = Eigen::MatrixXd::Zero(dim, k_count);
   Eigen::MatrixXd force(dim, k_count);
   double r = spec.initial_radius > 0.0 ? spec.initial_radius : automaticRadius(spec);
@@ -146,6 +166,7 @@ SpringDamperResult springDamperAllocation(const SpringDamperSpec& spec,
 
   SpringDamperResult result;
   for (int iter = 1; iter <= spec.max_iterations; ++iter) {
+    if (cancelled && iter % kCancelEvery == 0 && cancelled()) throw AllocationCancelled();
     // A skipped pair gets closer by at most twice the largest move while 2r grows by 2 (r - r_list);
     // rebuilding before that uses up the skin (with slack for rounding) keeps it safely skipped.
     if (!stale) {

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "nodes/bf/ngnet.h"
@@ -47,12 +49,30 @@ struct SpringDamperResult {
   bool converged = false;
 };
 
+// Polled during a long allocation; true gives up (the graph it is for is being closed).
+using CancelCheck = std::function<bool()>;
+
+// Thrown by an allocation whose CancelCheck returned true.
+struct AllocationCancelled : std::runtime_error {
+  AllocationCancelled() : std::runtime_error("the spring-damper allocation was cancelled") {}
+};
+
 // Algorithm 6. Initial centers are min + U[0,1) (max - min), drawn sphere by sphere, dimension by
 // dimension, so the result is a deterministic function of the spec and the uniform sequence.
 // Throws std::invalid_argument on count < 1, empty or mismatched min/max, max < min, no bounded
 // dimension, non-finite values, non-positive constants, max_iterations < 1, or a draw outside [0,1].
 SpringDamperResult springDamperAllocation(const SpringDamperSpec& spec,
-                                          const UniformSource& uniform);
+                                          const UniformSource& uniform,
+                                          const CancelCheck& cancelled = {});
+
+// Line 1 alone: the initial centers (column i is sphere i) as springDamperAllocation draws them.
+// Throws like springDamperAllocation.
+Eigen::MatrixXd springDamperStart(const SpringDamperSpec& spec, const UniformSource& uniform);
+
+// Lines 2-35 from those centers (D x K); a deterministic function of spec and start.
+// `cancelled`, when set, is polled every few iterations.
+SpringDamperResult springDamperRelax(const SpringDamperSpec& spec, const Eigen::MatrixXd& centers,
+                                     const CancelCheck& cancelled = {});
 
 // Eq. A.1, A.2: mu_k = p_s[k], Sigma_k = (sigma_factor r)^2 I.
 // Throws std::invalid_argument on no centers, sigma_factor <= 0 or non-finite, or r <= 0.

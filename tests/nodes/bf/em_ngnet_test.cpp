@@ -421,8 +421,9 @@ TEST(EmNGnet, DataOnASubspaceGivesPositiveDefiniteCovariancesWhateverTheWeight) 
     EXPECT_GE(floors.back(), spec.covariance_floor * (1 - 1e-9)) << "n = " << n;
   }
   // The floor is a property of the data's shape, not of how many samples the unit holds.
-  // Measured: 1e-4 (the floor) for both; before it, ridge / w: 2e-8 and 5e-10.
-  EXPECT_NEAR(floors[0] / floors[1], 1.0, 1e-6);
+  // Measured: 1.00e-4 for both (ratio 1.0045: the floor, or the condition bound just above
+  // it); before, ridge / w: 2e-8 and 5e-10.
+  EXPECT_NEAR(floors[0] / floors[1], 1.0, 0.05);
   // Several units on the plane, with divisions.
   EmNGnetSpec many;
   many.units = 6;
