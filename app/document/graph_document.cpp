@@ -344,9 +344,22 @@ Problems GraphDocument::readiness() const {
       if ((as_source ? l.from : l.to) == label) return true;
     return false;
   };
+  // LS fusion's template behaviors (`<space>_learner` for each space of an LSFusion node) never
+  // run: the behaviors generated from them are linked while the graph runs.
+  QStringList templates;
+  for (const DocNode& n : nodes_)
+    if (n.type == "LSFusion" && n.params.contains("spaces") && n.params["spaces"].is_string())
+      for (const QString& s : QString::fromStdString(n.params["spaces"].get<std::string>())
+                                  .split(',', Qt::SkipEmptyParts))
+        templates << s.trimmed() + "_";
+  auto isTemplate = [&](const QString& id) {
+    for (const QString& prefix : templates)
+      if (id.startsWith(prefix)) return true;
+    return false;
+  };
   for (const DocNode& n : nodes_) {
     const NodeType* t = nodeType(n.type);
-    if (!t) continue;
+    if (!t || isTemplate(n.id)) continue;
     // A learner, by its ports: it takes rewards and sends actions (the EpisodeLoop takes rewards
     // only, to sum the return).
     const PortSpec* reward = t->port("reward");
