@@ -320,7 +320,7 @@ def lsf_graph():
             "(f_UCB 2, tau_lsd = 20 exp(-0.004 N_eps)) picks the behavior of the next ones. "
             "Each space sN holds its DoF node sN_dof and a template behavior (sN_bf, _act, _q, "
             "_learner) "
-            "that never runs: generated behaviors lsf/B<n>/... copy it. Scratch modules: "
+            "that never runs: generated behaviors lsf_B<n>_... copy it. Scratch modules: "
             f"Q(lambda), gamma = lambda = 0.9, {sch['text']}; transferred ones tau0 0.1. "
             "Reward eq. 4.34; the robot starts standing; episodes end after 20 s."),
         "params": {

@@ -83,7 +83,9 @@ std::vector<ConfigProblem> LSFusionNode::configure() {
 std::vector<std::string> LSFusionNode::spaceIds() const { return splitList(spaces()); }
 
 std::string LSFusionNode::behaviorPrefix(const ls::Behavior& b) const {
-  return id() + "/" + b.id + "/";
+  // Flat ids (a graph file reserves '/' for composites), so the canvas and a saved graph can
+  // hold the generated modules.
+  return id() + "_" + b.id + "_";
 }
 
 Module& LSFusionNode::moduleOf(const std::string& node) const {
@@ -198,7 +200,7 @@ void LSFusionNode::onEpisodePrepare(const EpisodeInfo& e) {
     postActivation(old, false);
   }
   for (const auto& gone : sel.removed)
-    for (const char* role : kRoles) graph()->post(RemoveModule{id() + "/" + gone + "/" + role});
+    for (const char* role : kRoles) graph()->post(RemoveModule{id() + "_" + gone + "_" + role});
   if (sel.generated) {
     postBuild(next);
     if (next.ls != ls::Strategy::scratch) to_init_ = next.id;

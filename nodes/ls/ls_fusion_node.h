@@ -7,7 +7,7 @@
 // behaviors) and a template behavior `s3_bf` (NGnet with the default BFs), `s3_act` (WFDCOB),
 // `s3_q` (WireFitting) and `s3_learner` (QLambda), linked among themselves and to `s3_dof` as
 // one WF-DCOB graph is, and to nothing else: the template never runs. A generated behavior
-// `<this id>/B<n>/...` copies the template's parameters and links; the node then links the
+// `<this id>_B<n>_...` copies the template's parameters and links; the node then links the
 // selected behavior to the run through itself (its `behavior_*` signals relay the loop's) and to
 // the robot, the task and the loop, so one behavior acts at a time.
 #pragma once
@@ -31,7 +31,7 @@ class LSFusionNode final : public Module {
             "LS-scratch, LS-accelerating and LS-freeing propose WF-DCOB behavior modules for each "
             "space in `spaces`, picks the behavior of the next episodes by UCB-Boltzmann "
             "selection (eqs. 6.3-6.4) over the existing and the proposed ones, and adds a "
-            "selected new one to the running graph as `<id>/B<n>/{bf,act,q,learner}`, copied "
+            "selected new one to the running graph as `<id>_B<n>_{bf,act,q,learner}`, copied "
             "from the space's template `<space>_{bf,act,q,learner}`. Link loop.episode_prepare, "
             "episode_start, control_step (before the robot's) and episode_end to it."};
   }
