@@ -20,6 +20,7 @@ add_library(skygraph_engine
   run/run_recorder.cpp
   run/runner.cpp
   run/core_nodes.cpp
+  run/operator_controls.cpp
   sweep/slurm_time.cpp
   sweep/sweep_file.cpp
   sweep/sweep_directory.cpp

@@ -18,8 +18,10 @@ add_library(skygraph_sims
   bioloid/bioloid_node.cpp
   bioloid/bioloid_dof.cpp
   bioloid/bioloid_task.cpp
+  bioloid/bioloid_bus.cpp
 )
-target_link_libraries(skygraph_sims PUBLIC skygraph_engine PkgConfig::ODE)
+# The Bioloid node's connection "port" speaks through the Dynamixel driver of drivers/.
+target_link_libraries(skygraph_sims PUBLIC skygraph_engine skygraph_dynamixel PkgConfig::ODE)
 
 # The renderer, apart from the simulators: they only describe scenes (render/scene_source.h).
 add_library(skygraph_render

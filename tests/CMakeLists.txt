@@ -29,7 +29,7 @@ skygraph_test_suite(sims_tests ${CMAKE_CURRENT_SOURCE_DIR}/sims/*.cpp)
 skygraph_test_suite(graphs_tests ${CMAKE_CURRENT_SOURCE_DIR}/graphs/*.cpp)
 # The servo bus against its simulator on a pty, in-process and as child processes.
 skygraph_test_suite(drivers_tests ${CMAKE_CURRENT_SOURCE_DIR}/drivers/*.cpp)
-target_link_libraries(drivers_tests PRIVATE skygraph_busim)
+target_link_libraries(drivers_tests PRIVATE skygraph_busim skygraph_busim_spider)
 target_compile_definitions(drivers_tests PRIVATE SKYGRAPH_BUSIM_BINARY="$<TARGET_FILE:skygraph-busim>")
 add_dependencies(drivers_tests skygraph-busim)
 

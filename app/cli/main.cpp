@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/cli/bus_command.h"
+#include "app/cli/operator_keys.h"
 #include "engine/file/graph_file.h"
 #include "engine/run/runner.h"
 #include "engine/sweep/sweep_report.h"
@@ -359,6 +360,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "run" || cmd == "resume") {
     installInterruptHandlers();
+    const OperatorKeys keys(std::cerr);  // a robot on a port: e ends the episode, x stops
     return runOrResume(all, registry, isatty(STDOUT_FILENO), std::cout, std::cerr);
   }
   if (cmd == "worker") {

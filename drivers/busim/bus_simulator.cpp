@@ -59,9 +59,7 @@ BusSimulator::BusSimulator(SimOptions options, std::unique_ptr<ServoBackend> bac
   if (::pipe2(wake_, O_CLOEXEC | O_NONBLOCK) != 0)
     throw std::runtime_error("bus simulator: cannot make its wake-up pipe");
   auto add = [&](int id, bool sensor) {
-    if (std::find(options_.faults.missing.begin(), options_.faults.missing.end(), id) !=
-        options_.faults.missing.end())
-      return;
+    if (options_.faults.faults_after <= 0 && isMissing(id)) return;
     Device d;
     d.id = id;
     d.sensor = sensor;
@@ -116,11 +114,12 @@ void BusSimulator::refresh(Device& d) {
     t[axs1::kIrLeft.address] = static_cast<std::uint8_t>(dx::irReadingFromDistance(ir.left));
     t[axs1::kIrCenter.address] = static_cast<std::uint8_t>(dx::irReadingFromDistance(ir.center));
     t[axs1::kIrRight.address] = static_cast<std::uint8_t>(dx::irReadingFromDistance(ir.right));
+    t[axs1::kObstacleDetected.address] = ir.obstacle ? 0x07 : 0;  // left, centre, right
     return;
   }
   ServoReading r = backend_->reading(d.id);
-  if (d.id == options_.faults.overheat_id) r.temperature = 80;
-  if (d.id == options_.faults.overload_id) r.load = 1.0;
+  if (d.id == faults().overheat_id) r.temperature = 80;
+  if (d.id == faults().overload_id) r.load = 1.0;
   putWord(t, ax12::kPresentPosition, dx::positionFromRadians(r.angle));
   putWord(t, ax12::kPresentSpeed, dx::presentSpeedFromRadPerSec(r.speed));
   putWord(t, ax12::kPresentLoad, dx::presentLoadFromLoad(r.load));
@@ -135,14 +134,28 @@ void BusSimulator::refresh(Device& d) {
 
 BusSimulator::Device* BusSimulator::find(int id) {
   auto it = devices_.find(id);
-  return it == devices_.end() ? nullptr : &it->second;
+  // Unplugged (faults_after): it hears nothing and answers nothing.
+  if (it == devices_.end() || (!faults().missing.empty() && isMissing(id))) return nullptr;
+  return &it->second;
 }
 
 std::uint8_t BusSimulator::faultBits(const Device& d) const {
   std::uint8_t e = 0;
-  if (d.id == options_.faults.overload_id) e |= dx::kOverloadError;
-  if (d.id == options_.faults.overheat_id) e |= dx::kOverheatingError;
+  if (d.id == faults().overload_id) e |= dx::kOverloadError;
+  if (d.id == faults().overheat_id) e |= dx::kOverheatingError;
   return e;
+}
+
+const Faults& BusSimulator::faults() const {
+  static const Faults kNone;
+  return stats_.packets > static_cast<std::size_t>(std::max(0L, options_.faults.faults_after))
+             ? options_.faults
+             : kNone;
+}
+
+bool BusSimulator::isMissing(int id) const {
+  const auto& m = options_.faults.missing;
+  return std::find(m.begin(), m.end(), id) != m.end();
 }
 
 void BusSimulator::log(const std::string& line) {
@@ -192,7 +205,7 @@ void BusSimulator::answer(Device& d, std::uint8_t error, const dx::Bytes& params
   dx::Bytes reply = dx::statusPacket(static_cast<std::uint8_t>(d.id),
                                      static_cast<std::uint8_t>(error | faultBits(d)), params);
   ++reply_count_;
-  const auto& f = options_.faults;
+  const auto& f = faults();
   if (f.checksum_every > 0 && reply_count_ % static_cast<std::size_t>(f.checksum_every) == 0) {
     reply.back() ^= 0x5A;
     log("servo " + std::to_string(d.id) + ": reply sent with a wrong checksum");
@@ -254,8 +267,13 @@ void BusSimulator::handle(const dx::Packet& p) {
           writeTable(*d, q[0],
                      dx::Bytes(q.begin() + static_cast<long>(at) + 1,
                                q.begin() + static_cast<long>(at + 1 + len)));
+      if (touches(q[0], len, ax12::kGoalPosition)) backend_->goalsSynced();
     } else if (instr == I::kWriteData && q.size() >= 2) {
-      for (auto& [id, d] : devices_) writeTable(d, q[0], dx::Bytes(q.begin() + 1, q.end()));
+      for (auto& [id, d] : devices_)
+        if (find(id)) writeTable(d, q[0], dx::Bytes(q.begin() + 1, q.end()));
+      if (touches(q[0], q.size() - 1, ax12::kTorqueEnable) &&
+          q[ax12::kTorqueEnable.address - q[0] + 1] != 0)
+        backend_->placeAtStart();
     } else if (instr == I::kAction) {
       for (auto& [id, d] : devices_)
         if (d.has_registered) {

@@ -26,6 +26,9 @@ struct Faults {
   int overheat_id = -1;      // this servo reports overheating (and 80 degrees C)
   int cut_short_id = -1;     // this servo's replies lose their second half
   long mute_after = -1;      // after this many packets nothing answers any more (-1: never)
+  // The faults above but mute_after start after this many packets (0: from the start), so that
+  // a servo can be unplugged or a line go bad in the middle of a run.
+  long faults_after = 0;
 };
 
 struct SimOptions {
@@ -95,6 +98,9 @@ class BusSimulator {
   void resetTable(Device& d);
   Device* find(int id);
   std::uint8_t faultBits(const Device& d) const;
+  // The faults in force now: none until faults_after packets have come.
+  const Faults& faults() const;
+  bool isMissing(int id) const;
   void waitMs(int ms);
   void log(const std::string& line);
 

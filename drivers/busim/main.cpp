@@ -9,6 +9,7 @@
 
 #include "drivers/busim/bus_simulator.h"
 #include "drivers/busim/sim_options.h"
+#include "drivers/busim/spider_backend.h"
 
 namespace {
 skygraph::busim::BusSimulator* g_sim = nullptr;
@@ -38,7 +39,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    BusSimulator sim(o.sim);
+    std::unique_ptr<ServoBackend> backend;
+    if (o.backend == "spider") {
+      SpiderBackendOptions so;
+      so.clock = o.lockstep ? SimClock::kLockstep : SimClock::kReal;
+      so.wall_distance = o.wall_distance;
+      so.quick_step = o.quick_step;
+      backend = std::make_unique<SpiderBackend>(so);
+    }
+    BusSimulator sim(o.sim, std::move(backend));
     if (o.log) sim.setLog([](const std::string& line) { std::cerr << line << "\n"; });
     g_sim = &sim;
     struct sigaction sa {};

@@ -1,6 +1,6 @@
 // What the bus simulator's servos and IR sensor are made of: the simulator speaks the protocol
 // and keeps the control tables, a backend says where the joints are. The first-order backend
-// (first_order_backend.h) is for tests; the ODE King Spider plugs in here.
+// (first_order_backend.h) is for the driver's tests; the ODE King Spider is spider_backend.h.
 #pragma once
 
 namespace skygraph::busim {
@@ -20,6 +20,9 @@ struct IrDistances {
   double left = 0.3;
   double center = 0.3;
   double right = 0.3;
+  // The AX-S1's obstacle-detected flag: what the simulator reports when the robot touches the
+  // wall (a real AX-S1 sets it when a reading passes its threshold).
+  bool obstacle = false;
 };
 
 class ServoBackend {
@@ -32,6 +35,11 @@ class ServoBackend {
   virtual IrDistances irDistances() const = 0;
   // Called before each request is answered with the wall-clock time since the last call.
   virtual void advance(double dt) = 0;
+  // A SYNC_WRITE of goals was obeyed: a lockstep backend lets one control cycle pass here.
+  virtual void goalsSynced() {}
+  // A broadcast torque-on, which the Bioloid node sends before each episode with the start pose
+  // as goals: a simulated robot stands in for the operator who puts the robot back at its start.
+  virtual void placeAtStart() {}
 };
 
 }  // namespace skygraph::busim

@@ -1,5 +1,6 @@
 #include "drivers/busim/sim_options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,8 @@ const char* kBusimUsage =
     "                      [--baud B] [--path-file FILE] [--ir-distance M] [--log]\n"
     "                      [--missing LIST] [--checksum-every K] [--late MS]\n"
     "                      [--overload ID] [--overheat ID] [--cut-short ID] [--mute-after N]\n"
+    "                      [--faults-after N] [--backend first-order|spider]\n"
+    "                      [--clock real|lockstep] [--wall-distance M] [--stepper quick|exact]\n"
     "  Opens a pseudo-terminal and answers Dynamixel Protocol 1.0 on it as AX-12 servos\n"
     "  (default: the King Spider's ids 1..18) and an AX-S1 sensor (default id 100), until\n"
     "  SIGINT or SIGTERM. Prints the terminal's path on stdout (--path-file: writes it there).\n"
@@ -23,7 +26,13 @@ const char* kBusimUsage =
     "  Faults: --missing ids never answer; --checksum-every K: every K-th reply has a wrong\n"
     "  checksum; --late MS: replies wait MS ms; --overload/--overheat ID: that servo reports\n"
     "  the error; --cut-short ID: that servo's replies lose their second half;\n"
-    "  --mute-after N: nothing answers after N packets. --log: one line per event on stderr.\n";
+    "  --mute-after N: nothing answers after N packets; --faults-after N: the other faults\n"
+    "  start after N packets. --log: one line per event on stderr.\n"
+    "  --backend spider: the servos and the IR sensor are the ODE King Spider of sims/bioloid\n"
+    "  (the wall --wall-distance m ahead, default 1.0; ODE's --stepper, default quick); a\n"
+    "  broadcast torque-on puts it back at its start in the pose of its goals. --clock real\n"
+    "  (default) keeps the wall clock; --clock lockstep lets 0.1 s pass per SYNC_WRITE of goals.\n"
+    "  The default backend, first-order, moves each servo straight to its goal.\n";
 
 namespace {
 
@@ -82,7 +91,9 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
                        name == "--baud" || name == "--path-file" || name == "--ir-distance" ||
                        name == "--missing" || name == "--checksum-every" || name == "--late" ||
                        name == "--overload" || name == "--overheat" || name == "--cut-short" ||
-                       name == "--mute-after";
+                       name == "--mute-after" || name == "--faults-after" ||
+                       name == "--backend" || name == "--clock" || name == "--wall-distance" ||
+                       name == "--stepper";
     if (!known) return "unknown option '" + name + "'";
     if (!value(v)) return "option " + name + " needs a value";
     auto bad = [&](const std::string& what) {
@@ -122,6 +133,23 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
       (name == "--overload"   ? f.overload_id
        : name == "--overheat" ? f.overheat_id
                               : f.cut_short_id) = static_cast<int>(n);
+    } else if (name == "--faults-after") {
+      if (!parseInt(v, 0, 1L << 40, n)) return bad("a number of packets >= 0");
+      f.faults_after = n;
+    } else if (name == "--backend") {
+      if (v != "first-order" && v != "spider") return bad("first-order or spider");
+      out.backend = v;
+    } else if (name == "--clock") {
+      if (v != "real" && v != "lockstep") return bad("real or lockstep");
+      out.lockstep = v == "lockstep";
+    } else if (name == "--stepper") {
+      if (v != "quick" && v != "exact") return bad("quick or exact");
+      out.quick_step = v == "quick";
+    } else if (name == "--wall-distance") {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(d >= 0.05) || !(d < 1.5)) return bad("metres from 0.05 to below 1.5");
+      out.wall_distance = d;
     } else if (name == "--mute-after") {
       if (!parseInt(v, 0, 1L << 40, n)) return bad("a number of packets >= 0");
       f.mute_after = n;
@@ -129,6 +157,15 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
   }
   if (o.ids.empty())
     for (int id = 1; id <= 18; ++id) o.ids.push_back(id);
+  if (out.backend != "spider") {
+    for (const char* only : {"--clock", "--wall-distance", "--stepper"})
+      if (std::find(args.begin(), args.end(), only) != args.end())
+        return std::string(only) + " is for --backend spider";
+  } else {
+    for (int id : o.ids)
+      if (id < 1 || id > 18)
+        return "--backend spider has the King Spider's servos 1..18, not " + std::to_string(id);
+  }
   for (int id : o.ids)
     if (id == o.sensor_id)
       return "servo id " + std::to_string(id) + " is also the sensor's id (--sensor-id)";

@@ -14,6 +14,12 @@ struct ProgramOptions {
   SimOptions sim;
   std::string path_file;  // write the slave's path here instead of printing it
   bool log = false;
+  // --backend: "first-order" (servos that move straight to their goal; the driver's tests) or
+  // "spider" (the ODE King Spider, with --clock, --wall-distance and --stepper).
+  std::string backend = "first-order";
+  bool lockstep = false;
+  double wall_distance = 1.0;
+  bool quick_step = true;
 };
 
 // Empty on success, else what is wrong, naming the option.

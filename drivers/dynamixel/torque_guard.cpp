@@ -92,6 +92,10 @@ bool guardFd(int fd) {
   return false;
 }
 
+void torqueOffEveryGuardedBus() {
+  writeTorqueOffToAll();
+}
+
 void unguardFd(int fd) {
   std::lock_guard lock(g_install_mutex);
   for (auto& slot : g_fds) {

@@ -21,4 +21,8 @@ constexpr int kMaxGuardedFds = 16;
 bool guardFd(int fd);
 void unguardFd(int fd);
 
+// The broadcast torque-off written to every guarded bus now, from any thread (the emergency
+// stop's key reader): one write(2) each, never blocked behind a request in progress.
+void torqueOffEveryGuardedBus();
+
 }  // namespace skygraph::dynamixel

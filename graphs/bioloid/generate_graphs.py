@@ -36,11 +36,25 @@ STEPPER_PARAM = {"value": "quick", "help": "ODE's solver for the King Spider: \"
                  "third of the exact stepper's time per episode) or \"exact\"."}
 
 
+# Where the robot is: the same graph runs on the simulation, through the servo bus against
+# skygraph-busim, and on a real King Spider, by changing these (README "Bioloid through the bus").
+CONNECTION_PARAMS = {
+    "connection": {"value": "simulation", "help": "\"simulation\" (the ODE King Spider) or "
+                   "\"port\" (the servo bus at `port`)."},
+    "port": {"value": "", "help": "With connection \"port\": the serial port (/dev/ttyUSB0 for "
+             "a USB2Dynamixel, or the pty skygraph-busim prints)."},
+    "baud": {"value": 1000000, "help": "With connection \"port\": the bus's baud rate."},
+    "pace": {"value": True, "help": "With connection \"port\": keep the 0.1 s cycle on the "
+             "wall clock (a real robot); false against skygraph-busim --clock lockstep."},
+}
+ROBOT_PARAMS = {"connection": "$connection", "port": "$port", "baud": "$baud", "pace": "$pace",
+                "stepper": "$stepper"}
+
+
 def robot_nodes():
     return [
         {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1}},
-        {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation",
-                                                      "stepper": "$stepper"}},
+        {"id": "robot", "type": "Bioloid", "params": dict(ROBOT_PARAMS)},
         {"id": "dof", "type": "BioloidDoF", "params": {"dof": 5}},
         {"id": "task", "type": "BioloidTask", "params": {"max_time": "$max_time"}},
     ]
@@ -100,7 +114,8 @@ def graph(method):
             "over the reduced joint angles. Peng's Q(lambda), gamma = lambda = 0.9, alpha = 0.3 "
             "exp(-0.002 N_eps), Boltzmann tau = 0.1 exp(-0.004 N_eps). Commands are the goal "
             "angles of the AX-12 servos, sent every 0.1 s. The robot is the ODE simulation "
-            "(Bioloid connection \"simulation\").")
+            "(graph parameter connection \"simulation\") or the servo bus at `port` "
+            "(connection \"port\").")
     return {
         "skygraph": 1,
         "name": f"BioloidML-crawling, King Spider 5-DoF, {method.upper()}",
@@ -110,6 +125,7 @@ def graph(method):
             "alpha0": {"value": 0.3, "help": "Initial step size of Q(lambda) (section 4.5.3)."},
             "tau0": {"value": 0.1, "help": "Initial Boltzmann temperature (section 4.5.3)."},
             "stepper": STEPPER_PARAM,
+            **CONNECTION_PARAMS,
         },
         "run": {"episodes": 80, "seed": 1},
         "nodes": nodes,
@@ -128,12 +144,11 @@ def stand_graph():
                        "draws it). The learning graphs of section 4.5.3 are crawl_dcob.json and "
                        "crawl_grid3.json.",
         "params": {"max_time": {"value": 5.0, "help": "How long the robot stands (s)."},
-                   "stepper": STEPPER_PARAM},
+                   "stepper": STEPPER_PARAM, **CONNECTION_PARAMS},
         "run": {"episodes": 1},
         "nodes": [
             {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1, "max_time": "$max_time"}},
-            {"id": "robot", "type": "Bioloid", "params": {"connection": "simulation",
-                                                          "stepper": "$stepper"}},
+            {"id": "robot", "type": "Bioloid", "params": dict(ROBOT_PARAMS)},
         ],
         "links": [{"from": a, "to": b} for a, b in [
             ("loop.episode_start", "robot.episode_start"),

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <string>
 
+#include "drivers/dynamixel/bus.h"
+#include "engine/run/operator_controls.h"
+
 namespace skygraph {
 
 Eigen::VectorXd BioloidNode::startPose() {
@@ -14,15 +17,27 @@ Eigen::VectorXd BioloidNode::startPose() {
 
 std::vector<ConfigProblem> BioloidNode::configure() {
   std::vector<ConfigProblem> problems;
-  if (connection() == "port")
-    problems.push_back({"connection",
-                        "\"port\" (the servo bus) needs the Dynamixel driver of "
-                        "drivers/, which this build does not have yet; use "
-                        "\"simulation\""});
-  else if (connection() != "simulation")
+  bus_.reset();
+  if (connection() == "port") {
+    if (port().empty()) {
+      problems.push_back({"port", "is empty: connection \"port\" needs the servo bus's serial "
+                                  "port (/dev/ttyUSB0 for a USB2Dynamixel, or the pty of "
+                                  "skygraph-busim)"});
+    } else {
+      // Opened here, so that a missing or busy port, a wrong baud rate or a servo missing from
+      // the bus is refused at load, naming the parameter, before any episode starts.
+      try {
+        bus_ = std::make_unique<bioloid::BioloidBus>(port(), baud(), sensor_id(), ir_range());
+        armOperatorControls();
+      } catch (const bioloid::BusRefusal& e) {
+        problems.push_back({e.param(), e.what()});
+      }
+    }
+  } else if (connection() != "simulation") {
     problems.push_back({"connection", "unknown connection \"" + connection() +
-                                          "\"; this build has \"simulation\" (the ODE King "
-                                          "Spider)"});
+                                          "\": \"simulation\" (the ODE King Spider) or "
+                                          "\"port\" (the servo bus at `port`)"});
+  }
   const Eigen::VectorXd& q = start_angles();
   if (q.size() != bioloid::kJointCount) {
     problems.push_back({"start_angles", "has " + std::to_string(q.size()) +
@@ -60,8 +75,68 @@ void BioloidNode::reset() {
 void BioloidNode::placeAtStart() {
   model_->reset(start_angles());
   ended_ = false;
+  clamp_warned_.assign(bioloid::kJointCount, false);
+  if (bus_) {
+    try {
+      const bioloid::BusReading r = bus_->start(start_angles());
+      filter_.reset(r.distance / ir_unit());
+      publishBus(r);
+    } catch (const dynamixel::BusError& e) {
+      bus_->torqueOff();
+      fail(std::string("at the start of an episode on ") + bus_->port() + ": " + e.what() +
+           "; torque off was sent to all servos");
+    }
+    return;
+  }
   filter_.reset(model_->irDistance() / ir_unit());
   publish();
+}
+
+void BioloidNode::publishBus(const bioloid::BusReading& r) {
+  model_->reset(r.q);  // the robot view shows the measured pose
+  q_ = r.q;
+  distance_ = r.distance / ir_unit();
+  d_ir_ = filter_.distance();
+  v_ir_ = filter_.velocity();
+  wall_contact_ = r.obstacle;
+}
+
+void BioloidNode::stepOnBus(const StepInfo& step) {
+  if (emergencyStopRequested()) {
+    bus_->torqueOff();
+    ended_ = true;
+    end.emit({"emergency_stop"});
+    return;
+  }
+  Eigen::VectorXd goals = q_;  // nothing commanded: the pose holds
+  if (command.linked() && command.get().size() != 0) {
+    if (command.get().size() != bioloid::kJointCount)
+      fail("command has " + std::to_string(command.get().size()) + " elements, not 18");
+    goals = command.get();
+  }
+  bioloid::BusReading r;
+  std::vector<std::string> clamped;
+  try {
+    r = bus_->cycle(goals, step.dt, pace(), clamped);
+  } catch (const dynamixel::BusError& e) {
+    bus_->torqueOff();
+    fail(std::string("on ") + bus_->port() + " at t = " + formatNumber(step.time) + " s: " +
+         e.what() + "; torque off was sent to all servos and the run stops");
+  }
+  // A target outside the limits was clamped: said once per joint and episode, as a policy that
+  // pushes a joint to its limit does so every cycle.
+  for (const std::string& w : clamped)
+    for (int j = 0; j < bioloid::kJointCount; ++j)
+      if (!clamp_warned_[j] && w.find("q" + std::to_string(j + 1) + " ") != std::string::npos) {
+        clamp_warned_[j] = true;
+        warn(w);
+      }
+  filter_.update(r.distance / ir_unit(), step.dt);
+  publishBus(r);
+  if (takeOperatorEndEpisode()) {
+    ended_ = true;
+    end.emit({"operator"});
+  }
 }
 
 void BioloidNode::publish() {
@@ -78,6 +153,7 @@ void BioloidNode::onEpisodeStart(const EpisodeInfo&) {
 
 void BioloidNode::onControlStep(const StepInfo& step) {
   if (ended_) return;
+  if (bus_) return stepOnBus(step);
   if (command.linked()) {
     const Eigen::VectorXd& u = command.get();
     // An action node sends an empty command before its first action: the pose holds.

@@ -4,6 +4,7 @@
 
 #include "engine/core/module.h"
 #include "engine/core/registry.h"
+#include "sims/bioloid/bioloid_bus.h"
 #include "sims/bioloid/ir_filter.h"
 #include "sims/bioloid/spider_model.h"
 #include "sims/render/scene_source.h"
@@ -16,7 +17,7 @@ void appendSpiderScene(const bioloid::SpiderModel& model, render::Scene& scene);
 // The Bioloid King Spider of thesis section 2.4.3 as a robot node: each control cycle it sends
 // the 18 goal angles of `command` to the servos, lets the cycle pass and reads the joint angles
 // and the IR distance, filtered into d_IR and v_IR. `connection` says where the robot is: the
-// ODE model of sims/bioloid now; the servo bus of drivers/ later, by changing that parameter.
+// ODE model of sims/bioloid, or the servo bus of drivers/ (bioloid_bus.h) at `port`.
 class BioloidNode final : public Module, public render::SceneSource {
  public:
   static NodeInfo info() {
@@ -30,13 +31,31 @@ class BioloidNode final : public Module, public render::SceneSource {
             "low-pass filtered d_IR and v_IR (0.5 Hz, Q 0.8, as SkyAI), in centimetres by default "
             "(ir_unit). `wall_contact` says a "
             "part touched the wall. A simulation that becomes unstable ends the episode with "
-            "reason \"unstable\"."};
+            "reason \"unstable\". With connection \"port\" the same happens through the "
+            "Dynamixel bus at `port` (a USB2Dynamixel, or skygraph-busim's pty): one SYNC_WRITE "
+            "of the goals a cycle, the positions as the AX-12 reports them (0..1023 over 300 "
+            "degrees), the AX-S1's IR and obstacle flag (wall_contact); a bus error stops the "
+            "run naming the servo, with torque off; the operator's keys end the episode "
+            "(reason \"operator\") or stop the robot (\"emergency_stop\")."};
   }
 
   Param<std::string> connection{this, "connection", "simulation",
-                                "Where the robot is: \"simulation\", the ODE King Spider. (The "
-                                "servo bus, \"port\" with `port` and `baud`, comes with the "
-                                "Dynamixel driver of drivers/ and is not in this build.)"};
+                                "Where the robot is: \"simulation\", the ODE King Spider, or "
+                                "\"port\", the servo bus at `port` and `baud`."};
+  Param<std::string> port{this, "port", "",
+                          "With connection \"port\": the servo bus's serial port (a "
+                          "USB2Dynamixel: /dev/ttyUSB0; the simulator: the pty skygraph-busim "
+                          "prints)."};
+  Param<int> baud{this, "baud", 1000000,
+                  "With connection \"port\": the bus's baud rate (the AX-12's factory "
+                  "1000000; a Bioloid set up through its CM-5 may run at 57600).",
+                  {.min = 57600, .max = 1000000}};
+  Param<int> sensor_id{this, "sensor_id", 100, "With connection \"port\": the AX-S1's id.",
+                       {.min = 0, .max = 253}};
+  Param<bool> pace{this, "pace", true,
+                   "With connection \"port\": wait out each control cycle on the wall clock, as "
+                   "a real robot needs; false only against skygraph-busim --clock lockstep, "
+                   "whose simulation lets a cycle pass per SYNC_WRITE."};
   Param<Eigen::VectorXd> start_angles{
       this, "start_angles", startPose(),
       "The 18 joint angles (rad) each episode starts from; default the BioloidML-crawling pose "
@@ -45,7 +64,7 @@ class BioloidNode final : public Module, public render::SceneSource {
                               "wall_distance",
                               1.0,
                               "The IR reading at the start: how far the wall stands ahead of "
-                              "the sensor.",
+                              "the sensor (in simulation; on a port, where the robot stands).",
                               {.min = 0.05, .unit = "m"}};
   Param<double> ir_range{this,
                          "ir_range",
@@ -98,8 +117,12 @@ class BioloidNode final : public Module, public render::SceneSource {
   void onControlStep(const StepInfo& step);
   void placeAtStart();
   void publish();
+  void publishBus(const bioloid::BusReading& r);
+  void stepOnBus(const StepInfo& step);
 
   std::unique_ptr<bioloid::SpiderModel> model_;
+  std::unique_ptr<bioloid::BioloidBus> bus_;
+  std::vector<bool> clamp_warned_;  // per joint, this episode
   bioloid::IRFilter filter_;
   Eigen::VectorXd q_ = Eigen::VectorXd::Zero(bioloid::kJointCount);
   double distance_ = 0, d_ir_ = 0, v_ir_ = 0;

@@ -197,6 +197,7 @@ void SpiderModel::build() {
   // ODE's plane n.p = d is solid where n.p < d: with n = -x, everything beyond x = wall_x.
   wall_ = dCreatePlane(nullptr, -1, 0, 0, -options_.wall_x);
   contact_buffer_.resize(kMaxContacts);
+  feedback_.resize(kJointCount);  // before the joints point at it
 
   // The bodies are made at the zero pose, standing, where the hinges are defined; reset() poses.
   const auto links = linkSpecs();
@@ -233,7 +234,10 @@ void SpiderModel::build() {
     dJointSetHingeParam(h, dParamHiStop, r.hi);
     dJointSetHingeParam(h, dParamLoStop, r.lo);
     dJointSetHingeParam(h, dParamFMax, options_.torque_limit);
+    dJointSetFeedback(h, &feedback_[static_cast<std::size_t>(j)]);
     joints_[j] = h;
+    servo_speed_[static_cast<std::size_t>(j)] = options_.max_speed;
+    torque_on_[static_cast<std::size_t>(j)] = true;
   }
 }
 
@@ -308,8 +312,8 @@ void SpiderModel::step(double dt_total) {
   for (long k = 0; k < n; ++k) {
     for (int j = 0; j < kJointCount; ++j) {
       const double v = options_.servo_gain * (targets_[j] - hingeAngle(j));
-      dJointSetHingeParam(joints_[j], dParamVel,
-                          std::clamp(v, -options_.max_speed, options_.max_speed));
+      const double top = servo_speed_[static_cast<std::size_t>(j)];
+      dJointSetHingeParam(joints_[j], dParamVel, std::clamp(v, -top, top));
     }
     // Only the ground and the wall: the legs do not collide with each other or with the body (a
     // leg's swing keeps it clear of the body; adjacent legs could meet at the ends of their
@@ -355,6 +359,22 @@ bool SpiderModel::unstable() const {
     if (q[j] < r.lo - kMaxStopOvershoot || q[j] > r.hi + kMaxStopOvershoot) return true;
   }
   return false;
+}
+
+void SpiderModel::setTorque(int j, bool on) {
+  torque_on_.at(static_cast<std::size_t>(j)) = on;
+  dJointSetHingeParam(joints_[j], dParamFMax, on ? options_.torque_limit : 0.0);
+}
+
+void SpiderModel::setServoSpeed(int j, double rad_per_s) {
+  servo_speed_.at(static_cast<std::size_t>(j)) = std::clamp(rad_per_s, 0.0, options_.max_speed);
+}
+
+double SpiderModel::jointTorque(int j) const {
+  const dJointFeedback& f = feedback_.at(static_cast<std::size_t>(j));
+  dVector3 axis;
+  dJointGetHingeAxis(joints_[j], axis);
+  return f.t1[0] * axis[0] + f.t1[1] * axis[1] + f.t1[2] * axis[2];
 }
 
 double SpiderModel::hingeAngle(int j) const {

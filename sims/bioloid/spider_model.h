@@ -16,6 +16,7 @@ struct dxJoint;
 struct dxJointGroup;
 struct dxThreadingImplementation;
 struct dContact;
+struct dJointFeedback;
 
 namespace skygraph::bioloid {
 
@@ -70,6 +71,13 @@ class SpiderModel {
 
   // Servo goals, clamped to the joint limits as SkyAI's constrain_angles does.
   void setTargets(const Eigen::VectorXd& q_target);
+  // What the servo bus sets per servo (drivers/busim/spider_backend.h): torque off leaves the
+  // joint limp (its stops still hold); a moving speed below max_speed slows the servo.
+  void setTorque(int j, bool on);
+  void setServoSpeed(int j, double rad_per_s);
+  // The torque the joint's motor and stops exerted in the last physics step (Nm, about the
+  // hinge axis), as the servo's load sees it.
+  double jointTorque(int j) const;
   // Advances by round(dt_total / time_step) physics steps; does nothing once unstable.
   void step(double dt_total);
 
@@ -114,6 +122,9 @@ class SpiderModel {
   std::array<dxGeom*, kLinkCount> geoms_{};
   std::array<dxJoint*, kJointCount> joints_{};
   std::vector<dContact> contact_buffer_;
+  std::vector<dJointFeedback> feedback_;
+  std::array<double, kJointCount> servo_speed_{};
+  std::array<bool, kJointCount> torque_on_{};
   Eigen::VectorXd targets_ = Eigen::VectorXd::Zero(kJointCount);
   bool wall_contact_ = false;
   bool diverged_ = false;
