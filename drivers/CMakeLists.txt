@@ -25,5 +25,5 @@ target_link_libraries(skygraph-busim PRIVATE skygraph_busim)
 # The ODE King Spider as the simulator's backend: the simulator program links sims (see
 # busim/spider_backend.h); the driver library itself stays free of them.
 add_library(skygraph_busim_spider busim/spider_backend.cpp)
-target_link_libraries(skygraph_busim_spider PUBLIC skygraph_busim skygraph_sims)
+target_link_libraries(skygraph_busim_spider PUBLIC skygraph_busim skygraph_sims Eigen3::Eigen)
 target_link_libraries(skygraph-busim PRIVATE skygraph_busim_spider)

@@ -39,4 +39,4 @@ add_executable(bench_models bench_models.cpp)
 target_link_libraries(bench_models PRIVATE skygraph_nodes)
 
 add_executable(bench_bioloid bench_bioloid.cpp)
-target_link_libraries(bench_bioloid PRIVATE skygraph_busim)
+target_link_libraries(bench_bioloid PRIVATE skygraph_busim skygraph_busim_spider)

@@ -1,7 +1,9 @@
 // bench_bioloid: one BioloidML control cycle over the pty at 1,000,000 baud (one SYNC_WRITE of
 // 18 goals, 18 present-position reads, one AX-S1 read), against skygraph-busim's simulator on a
 // thread of this process. Prints time per cycle, bytes on the wire, and what those bytes take on
-// a real 1,000,000 baud line (10 bits a byte), where the pty takes none.
+// a real 1,000,000 baud line (10 bits a byte), where the pty takes none. Then the same cycle
+// every 0.1 s against the ODE King Spider on the real clock (SpiderBackend): how closely its
+// simulation keeps the wall clock, and the cycle's time with physics running beside it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,23 +12,77 @@
 #include <cstring>
 #include <vector>
 
+#include <thread>
+
 #include "drivers/busim/bus_simulator.h"
+#include "drivers/busim/spider_backend.h"
 #include "drivers/dynamixel/bus.h"
 
 using namespace skygraph;
 
+// The control cycle every 0.1 s for `seconds` against the ODE spider on the real clock.
+int spiderRealClock(double seconds) {
+  busim::SpiderBackendOptions o;
+  o.clock = busim::SimClock::kReal;
+  auto backend = std::make_unique<busim::SpiderBackend>(o);
+  busim::SpiderBackend* spider = backend.get();
+  busim::BusSimulator sim({}, std::move(backend));
+  sim.start();
+  dynamixel::Bus bus(sim.slavePath(), 1000000);
+  std::vector<std::uint8_t> ids;
+  std::vector<dynamixel::Goal> start;
+  for (int id = 1; id <= 18; ++id) {
+    ids.push_back(static_cast<std::uint8_t>(id));
+    start.push_back({static_cast<std::uint8_t>(id), id == 1 ? -M_PI / 9 : id == 2 ? M_PI / 9 : 0, 0});
+  }
+  bus.syncWriteGoals(start);
+  bus.send(dynamixel::writeData(dynamixel::kBroadcastId, 24, {1}));
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const double sim0 = spider->simulatedTime();
+  const int n = static_cast<int>(seconds / 0.1);
+  std::vector<double> ms;
+  auto deadline = t0;
+  for (int c = 0; c < n; ++c) {
+    std::vector<dynamixel::Goal> goals = start;
+    for (auto& g : goals) g.angle += 0.2 * std::sin(0.5 * c + g.id);
+    const auto c0 = Clock::now();
+    bus.syncWriteGoals(goals);
+    bus.readPresentPositions(ids);
+    bus.readIr();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - c0).count());
+    deadline += std::chrono::milliseconds(100);
+    std::this_thread::sleep_until(deadline);
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double simulated = spider->simulatedTime() - sim0;
+  const busim::ClockStats cs = spider->clockStats();
+  std::sort(ms.begin(), ms.end());
+  std::printf("the ODE King Spider on the real clock (skygraph-busim --backend spider):\n");
+  std::printf("  %d cycles of 0.1 s: %.3f s simulated in %.3f s of wall time (%.2f%%)\n", n,
+              simulated, wall, 100 * simulated / wall);
+  std::printf("  the physics' largest lag behind the wall clock: %.1f ms; backlog dropped: %.3f s\n",
+              1000 * cs.max_lag, cs.dropped);
+  std::printf("  time per cycle over the pty: median %.3f ms, max %.3f ms\n", ms[ms.size() / 2],
+              ms.back());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   int cycles = 500;
+  double spider_seconds = 20;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--cycles") == 0 && i + 1 < argc) {
       cycles = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--spider-seconds") == 0 && i + 1 < argc) {
+      spider_seconds = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: bench_bioloid [--cycles N]\n");
+      std::fprintf(stderr, "usage: bench_bioloid [--cycles N] [--spider-seconds S]\n");
       return 2;
     }
   }
-  if (cycles < 1) {
-    std::fprintf(stderr, "bench_bioloid: --cycles needs a number >= 1\n");
+  if (cycles < 1 || !(spider_seconds >= 0.5)) {
+    std::fprintf(stderr, "bench_bioloid: --cycles needs a number >= 1, --spider-seconds >= 0.5\n");
     return 2;
   }
   constexpr int kBaud = 1000000;
@@ -84,5 +140,5 @@ int main(int argc, char** argv) {
   std::printf("  the control cycle is 100 ms: the pty cycle takes %.2f%% of it (median)\n",
               pct(0.5));
   std::printf("  retries %zu, failures %zu\n", bus.stats().retries, bus.stats().failures);
-  return 0;
+  return spiderRealClock(spider_seconds);
 }

@@ -38,10 +38,20 @@ struct SpiderSim {
     sim->start();
   }
   const std::string& path() const { return sim->slavePath(); }
+  // Of the servos on the bus: one unplugged cannot hear the torque off.
   bool anyTorqueOn() const {
+    const auto& missing = sim->options().faults.missing;
     for (int id = 1; id <= 18; ++id)
-      if (sim->torqueOn(id)) return true;
+      if (std::find(missing.begin(), missing.end(), id) == missing.end() && sim->torqueOn(id))
+        return true;
     return false;
+  }
+  // The torque-off packet is written before the run returns, and read by the simulator's thread
+  // soon after: waits up to a second for it.
+  bool allTorqueOffSoon() const {
+    for (int i = 0; i < 100 && anyTorqueOn(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return !anyTorqueOn();
   }
   busim::SpiderBackend* backend = nullptr;
   std::unique_ptr<busim::BusSimulator> sim;
@@ -117,7 +127,7 @@ TEST(BioloidThroughTheBus, LockstepRunsHaveTheDirectRunsStructure) {
   // Each cycle: one SYNC_WRITE, 18 position reads and one IR read; and the start of each episode.
   EXPECT_GE(s.sim->stats().packets, 3u * 30 * 20);
   EXPECT_EQ(s.sim->stats().bad_packets, 0u);
-  EXPECT_FALSE(s.anyTorqueOn()) << "torque left on after the run ended";
+  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after the run ended";
   std::filesystem::remove_all(direct_dir);
   std::filesystem::remove_all(bus_dir);
 }
@@ -183,7 +193,7 @@ void expectRunStopsNaming(busim::Faults f, const std::string& servo, const std::
   EXPECT_TRUE(contains(r.err, "module 'robot'") && contains(r.err, servo) &&
               contains(r.err, what) && contains(r.err, "torque off"))
       << r.err;
-  EXPECT_FALSE(s.anyTorqueOn()) << "torque left on after a bus error";
+  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after a bus error";
   std::filesystem::remove_all(dir);
 }
 
@@ -228,7 +238,7 @@ int waitExit(pid_t pid) {
 std::vector<std::string> busRunArgs(const std::filesystem::path& dir, const std::string& port) {
   return {"run",          kCrawl.string(), "--episodes", "50",          "--out",
           dir.string(),   "--set",         "connection=port", "--set", "port=" + port,
-          "--set",        "pace=false"};
+          "--set",        "pace=false",   "--set",    "max_time=5"};
 }
 
 void waitForPackets(const SpiderSim& s, std::size_t n) {
@@ -246,7 +256,7 @@ TEST(BioloidThroughTheBus, TorqueIsOffAfterSigterm) {
   EXPECT_TRUE(s.anyTorqueOn());
   ::kill(pid, SIGTERM);
   EXPECT_EQ(waitExit(pid), kExitInterrupted) << readText(dir.string() + ".err");
-  EXPECT_FALSE(s.anyTorqueOn()) << "torque left on after SIGTERM";
+  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after SIGTERM";
   std::filesystem::remove_all(dir);
   std::filesystem::remove(dir.string() + ".err");
 }
@@ -268,7 +278,7 @@ TEST(BioloidThroughTheBus, TheEmergencyKeyTurnsTorqueOffAndStopsTheRun) {
   EXPECT_TRUE(contains(err, "operator keys: e ends the episode") && contains(err, "EMERGENCY STOP"))
       << err;
   EXPECT_TRUE(contains(err, "interrupted after episode")) << err;
-  EXPECT_FALSE(s.anyTorqueOn()) << "torque left on after the emergency stop";
+  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after the emergency stop";
   EXPECT_TRUE(std::filesystem::exists(dir / "checkpoints"));
   std::filesystem::remove_all(dir);
   std::filesystem::remove(dir.string() + ".err");

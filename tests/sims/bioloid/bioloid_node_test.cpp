@@ -55,14 +55,14 @@ TEST(BioloidNode, RunsInSimulationAndPublishesItsSensors) {
 }
 
 TEST(BioloidNode, RefusesAConnectionItDoesNotHaveNamingNodeAndParameter) {
-  for (const char* c : {"port", "usb0"}) {
-    const std::string p = loadProblems(robotGraph(std::string(R"({"connection": ")") + c + "\"}"));
-    EXPECT_NE(p.find("robot"), std::string::npos) << p;
-    EXPECT_NE(p.find("connection"), std::string::npos) << p;
-    EXPECT_NE(p.find("simulation"), std::string::npos) << p;
-  }
-  EXPECT_NE(loadProblems(robotGraph(R"({"connection": "port"})")).find("drivers/"),
-            std::string::npos);
+  std::string p = loadProblems(robotGraph(R"({"connection": "usb0"})"));
+  EXPECT_NE(p.find("robot"), std::string::npos) << p;
+  EXPECT_NE(p.find("connection"), std::string::npos) << p;
+  EXPECT_NE(p.find("simulation"), std::string::npos) << p;
+  // The servo bus needs its port (tests/drivers/bioloid_bus_test.cpp runs it on the simulator).
+  p = loadProblems(robotGraph(R"({"connection": "port"})"));
+  EXPECT_NE(p.find("'port'"), std::string::npos) << p;
+  EXPECT_NE(p.find("is empty"), std::string::npos) << p;
 }
 
 TEST(BioloidNode, RefusesBadStartAnglesAndRanges) {
