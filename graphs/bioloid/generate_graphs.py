@@ -44,10 +44,13 @@ CONNECTION_PARAMS = {
     "port": {"value": "", "help": "With connection \"port\": the serial port (/dev/ttyUSB0 for "
              "a USB2Dynamixel, or the pty skygraph-busim prints)."},
     "baud": {"value": 1000000, "help": "With connection \"port\": the bus's baud rate."},
+    "reply_timeout": {"value": 20, "help": "With connection \"port\": ms a servo's reply is "
+                      "awaited (2 retries follow); more for a simulator on a busy machine."},
     "pace": {"value": True, "help": "With connection \"port\": keep the 0.1 s cycle on the "
              "wall clock (a real robot); false against skygraph-busim --clock lockstep."},
 }
 ROBOT_PARAMS = {"connection": "$connection", "port": "$port", "baud": "$baud", "pace": "$pace",
+                "reply_timeout": "$reply_timeout",
                 "stepper": "$stepper"}
 
 

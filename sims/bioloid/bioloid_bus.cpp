@@ -12,12 +12,14 @@ namespace dx = dynamixel;
 
 namespace {
 // A ping's wait at load: generous, since nothing runs yet.
-constexpr int kPingTimeoutMs = 50;
+constexpr int kPingTimeoutMs = 100;
 }  // namespace
 
-BioloidBus::BioloidBus(const std::string& port, int baud, int sensor_id, double ir_range)
+BioloidBus::BioloidBus(const std::string& port, int baud, int sensor_id, double ir_range,
+                       int timeout_ms)
     : port_(port), sensor_id_(sensor_id), ir_range_(ir_range) {
   dx::BusOptions o;
+  o.timeout_ms = timeout_ms;
   o.limits = dx::kingSpiderLimits();
   o.max_speed = kAx12NoLoadSpeed;  // as fast as the simulated servos, so both paths compare
   try {

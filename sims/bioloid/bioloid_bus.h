@@ -38,7 +38,7 @@ class BioloidBus {
   // Opens `port` at `baud` and pings servos 1..18 and the AX-S1: BusRefusal naming the
   // parameter when the port is missing or busy ("port"), nothing answers ("baud"), or a servo
   // or the sensor is not on the bus ("port", "sensor_id").
-  BioloidBus(const std::string& port, int baud, int sensor_id, double ir_range);
+  BioloidBus(const std::string& port, int baud, int sensor_id, double ir_range, int timeout_ms);
   // Torque off (the bus's destructor sends it).
   ~BioloidBus();
 

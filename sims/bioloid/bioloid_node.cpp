@@ -27,7 +27,8 @@ std::vector<ConfigProblem> BioloidNode::configure() {
       // Opened here, so that a missing or busy port, a wrong baud rate or a servo missing from
       // the bus is refused at load, naming the parameter, before any episode starts.
       try {
-        bus_ = std::make_unique<bioloid::BioloidBus>(port(), baud(), sensor_id(), ir_range());
+        bus_ = std::make_unique<bioloid::BioloidBus>(port(), baud(), sensor_id(), ir_range(),
+                                                      reply_timeout());
         armOperatorControls();
       } catch (const bioloid::BusRefusal& e) {
         problems.push_back({e.param(), e.what()});

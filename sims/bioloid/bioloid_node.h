@@ -52,6 +52,11 @@ class BioloidNode final : public Module, public render::SceneSource {
                   {.min = 57600, .max = 1000000}};
   Param<int> sensor_id{this, "sensor_id", 100, "With connection \"port\": the AX-S1's id.",
                        {.min = 0, .max = 253}};
+  Param<int> reply_timeout{this, "reply_timeout", 20,
+                           "With connection \"port\": how long each servo's reply is awaited "
+                           "(ms; 2 retries follow). 20 suits a robot; a simulator on a busy "
+                           "machine may need more.",
+                           {.min = 1, .max = 1000, .unit = "ms"}};
   Param<bool> pace{this, "pace", true,
                    "With connection \"port\": wait out each control cycle on the wall clock, as "
                    "a real robot needs; false only against skygraph-busim --clock lockstep, "

@@ -28,7 +28,9 @@ int spiderRealClock(double seconds) {
   busim::SpiderBackend* spider = backend.get();
   busim::BusSimulator sim({}, std::move(backend));
   sim.start();
-  dynamixel::Bus bus(sim.slavePath(), 1000000);
+  dynamixel::BusOptions bo;
+  bo.timeout_ms = 100;
+  dynamixel::Bus bus(sim.slavePath(), 1000000, bo);
   std::vector<std::uint8_t> ids;
   std::vector<dynamixel::Goal> start;
   for (int id = 1; id <= 18; ++id) {
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
   busim::BusSimulator sim(so);
   sim.start();
   dynamixel::BusOptions bo;
-  bo.timeout_ms = 20;
+  bo.timeout_ms = 100;  // a busy machine's stall is timed, not taken for a missing servo
   dynamixel::Bus bus(sim.slavePath(), kBaud, bo);
   std::vector<std::uint8_t> ids;
   for (int id = 1; id <= 18; ++id) ids.push_back(static_cast<std::uint8_t>(id));
