@@ -151,6 +151,19 @@ TEST(BioloidThroughTheBus, PositionsAreQuantisedAsTheAx12ReportsThem) {
   EXPECT_GT(d->get(), 50.0);  // the wall 1 m ahead, through the AX-S1's coarse byte
 }
 
+TEST(BioloidThroughTheBus, TheOperatorsEndKeyEndsTheEpisode) {
+  SpiderSim s;
+  LoadResult r = loadGraphText(robotGraph(s.path()), "bioloid.json", ".", registry());
+  ASSERT_TRUE(r.ok()) << formatProblems(r.problems);
+  r.graph->resetAll();
+  requestOperatorEndEpisode();  // as the "e" key does
+  const EpisodeResult e = static_cast<EpisodeLoop*>(r.graph->find("loop"))->runEpisode(0);
+  EXPECT_EQ(e.end_reason, "operator");
+  EXPECT_EQ(e.steps, 1);
+  EXPECT_FALSE(takeOperatorEndEpisode());  // taken once
+  clearOperatorControls();
+}
+
 TEST(BioloidThroughTheBus, BadPortsBaudsAndMissingServosAreRefusedNamingTheParameter) {
   std::string p = loadProblems(robotGraph("/dev/no-such-port"));
   EXPECT_TRUE(contains(p, "robot") && contains(p, "'port'") && contains(p, "/dev/no-such-port"))
