@@ -162,6 +162,9 @@ std::string parseProgramOptions(const std::vector<std::string>& args, ProgramOpt
       if (std::find(args.begin(), args.end(), only) != args.end())
         return std::string(only) + " is for --backend spider";
   } else {
+    if (std::find(args.begin(), args.end(), "--ir-distance") != args.end())
+      return "--ir-distance is the first-order backend's; the spider's IR reads its wall "
+             "(--wall-distance)";
     for (int id : o.ids)
       if (id < 1 || id > 18)
         return "--backend spider has the King Spider's servos 1..18, not " + std::to_string(id);

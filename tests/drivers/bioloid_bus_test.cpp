@@ -14,6 +14,7 @@
 
 #include "drivers/busim/bus_simulator.h"
 #include "drivers/busim/pty.h"
+#include "drivers/busim/sim_options.h"
 #include "drivers/busim/spider_backend.h"
 #include "drivers/dynamixel/control_table.h"
 #include "engine/file/graph_file.h"
@@ -149,6 +150,30 @@ TEST(BioloidThroughTheBus, PositionsAreQuantisedAsTheAx12ReportsThem) {
   EXPECT_NEAR(q->get()[0], -M_PI / 9, 0.03);  // the start pose holds
   const auto* d = static_cast<OutPort<double>*>(r.graph->findPort("robot.distance"));
   EXPECT_GT(d->get(), 50.0);  // the wall 1 m ahead, through the AX-S1's coarse byte
+}
+
+TEST(BioloidThroughTheBus, TheSimulatorsSpiderOptionsAreCheckedNamingTheOption) {
+  busim::ProgramOptions o;
+  EXPECT_EQ(busim::parseProgramOptions({"--backend", "spider", "--clock", "lockstep",
+                                        "--wall-distance", "0.6", "--stepper", "exact",
+                                        "--faults-after", "300"},
+                                       o),
+            "");
+  EXPECT_EQ(o.backend, "spider");
+  EXPECT_TRUE(o.lockstep);
+  EXPECT_EQ(o.wall_distance, 0.6);
+  EXPECT_FALSE(o.quick_step);
+  EXPECT_EQ(o.sim.faults.faults_after, 300);
+  auto error = [](std::vector<std::string> args) {
+    busim::ProgramOptions p;
+    return busim::parseProgramOptions(args, p);
+  };
+  EXPECT_TRUE(contains(error({"--backend", "ode"}), "--backend needs first-order or spider"));
+  EXPECT_TRUE(contains(error({"--clock", "lockstep"}), "--clock is for --backend spider"));
+  EXPECT_TRUE(contains(error({"--backend", "spider", "--clock", "fast"}), "real or lockstep"));
+  EXPECT_TRUE(contains(error({"--backend", "spider", "--wall-distance", "2"}), "below 1.5"));
+  EXPECT_TRUE(contains(error({"--backend", "spider", "--ids", "1-19"}), "not 19"));
+  EXPECT_TRUE(contains(error({"--backend", "spider", "--ir-distance", "0.3"}), "--wall-distance"));
 }
 
 TEST(BioloidThroughTheBus, TheOperatorsEndKeyEndsTheEpisode) {
