@@ -52,6 +52,10 @@ double JointLimits::clamp(std::uint8_t id, double angle, std::string& warning) c
   }
   if (angle >= lo && angle <= hi) return angle;
   const double c = std::clamp(angle, lo, hi);
+  // A target on its limit, computed with rounding (a BF centre at the limit, through the DoF
+  // coupling), is held there without a warning: nothing was asked beyond the limit.
+  constexpr double kRoundOff = 1e-9;  // rad
+  if (std::abs(angle - c) <= kRoundOff) return c;
   warning = who + ": target " + degrees(angle) + " deg clamped to " + degrees(c) + " deg (limits " +
             degrees(lo) + " .. " + degrees(hi) + ")";
   return c;

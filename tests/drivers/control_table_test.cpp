@@ -93,6 +93,16 @@ TEST(JointLimits, KingSpiderTargetsAreClampedNamingTheJoint) {
   EXPECT_NE(w.find("servo 40"), std::string::npos);
 }
 
+TEST(JointLimits, ATargetOnItsLimitWithRoundingIsHeldWithoutAWarning) {
+  const JointLimits limits = kingSpiderLimits();
+  std::string w;
+  const double limit = limits.find(1)->max_rad;
+  EXPECT_EQ(limits.clamp(1, limit + 1e-15, w), limit);
+  EXPECT_EQ(w, "");
+  EXPECT_EQ(limits.clamp(1, limit + 1e-6, w), limit);  // beyond round-off: a clamp
+  EXPECT_NE(w.find("joint q1 (servo 1)"), std::string::npos);
+}
+
 TEST(JointLimits, RefusesContradictions) {
   EXPECT_THROW(JointLimits({{1, "a", 0.5, 0.1}}), std::invalid_argument);
   EXPECT_THROW(JointLimits({{1, "a", 0, 1}, {1, "b", 0, 1}}), std::invalid_argument);
