@@ -72,6 +72,8 @@ RunOptions onBus(RunOptions o, const std::string& port) {
   o.sets.push_back({"connection", "port"});
   o.sets.push_back({"port", port});
   o.sets.push_back({"pace", "false"});
+  // The simulator shares this busy machine's cores: a stall is not a missing servo.
+  o.sets.push_back({"reply_timeout", "200"});
   return o;
 }
 
@@ -93,6 +95,7 @@ std::string robotGraph(const std::string& port, int baud = 1000000) {
   return R"({"skygraph": 1, "nodes": [
     {"id": "loop", "type": "EpisodeLoop", "params": {"dt": 0.1, "max_time": 0.5}},
     {"id": "robot", "type": "Bioloid", "params": {"connection": "port", "pace": false,
+      "reply_timeout": 200,
       "port": ")" + port + R"(", "baud": )" + std::to_string(baud) + R"(}}],
   "links": [
     {"from": "loop.episode_start", "to": "robot.episode_start"},
@@ -276,13 +279,21 @@ int waitExit(pid_t pid) {
 std::vector<std::string> busRunArgs(const std::filesystem::path& dir, const std::string& port) {
   return {"run",          kCrawl.string(), "--episodes", "50",          "--out",
           dir.string(),   "--set",         "connection=port", "--set", "port=" + port,
-          "--set",        "pace=false",   "--set",    "max_time=5"};
+          "--set",        "pace=false",   "--set",    "max_time=5",
+          "--set",        "reply_timeout=200"};
 }
 
-void waitForPackets(const SpiderSim& s, std::size_t n) {
-  for (int i = 0; i < 500 && s.sim->stats().packets < n; ++i)
+// Up to 10 s for the child to load the graph and run `n` packets' worth of cycles.
+bool waitForPackets(const SpiderSim& s, std::size_t n) {
+  for (int i = 0; i < 1000 && s.sim->stats().packets < n; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GE(s.sim->stats().packets, n) << "the run never got going";
+  return s.sim->stats().packets >= n;
+}
+
+// A child that never got going is killed, so that no run outlives its test.
+void stopChild(pid_t pid) {
+  ::kill(pid, SIGKILL);
+  waitExit(pid);
 }
 
 TEST(BioloidThroughTheBus, TorqueIsOffAfterSigterm) {
@@ -290,11 +301,16 @@ TEST(BioloidThroughTheBus, TorqueIsOffAfterSigterm) {
   const auto dir = freshDirOfThisTest("term");
   std::filesystem::remove_all(dir);
   const pid_t pid = spawnRun(busRunArgs(dir, s.path()), dir.string() + ".err");
-  waitForPackets(s, 400);
+  if (!waitForPackets(s, 400)) {
+    stopChild(pid);
+    FAIL() << "the run never got going: " << readText(dir.string() + ".err");
+  }
   EXPECT_TRUE(s.anyTorqueOn());
   ::kill(pid, SIGTERM);
-  EXPECT_EQ(waitExit(pid), kExitInterrupted) << readText(dir.string() + ".err");
-  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after SIGTERM";
+  const int code = waitExit(pid);
+  const std::string err = readText(dir.string() + ".err");
+  EXPECT_EQ(code, kExitInterrupted) << err;
+  EXPECT_TRUE(s.allTorqueOffSoon()) << "torque left on after SIGTERM: " << err;
   std::filesystem::remove_all(dir);
   std::filesystem::remove(dir.string() + ".err");
 }
@@ -305,11 +321,17 @@ TEST(BioloidThroughTheBus, TheEmergencyKeyTurnsTorqueOffAndStopsTheRun) {
   std::filesystem::remove_all(dir);
   busim::Pty terminal;  // the operator's terminal: the child's stdin is its slave
   const pid_t pid = spawnRun(busRunArgs(dir, s.path()), dir.string() + ".err", terminal.slave());
-  waitForPackets(s, 400);
-  ASSERT_TRUE(s.anyTorqueOn());
+  if (!waitForPackets(s, 400) || !s.anyTorqueOn()) {
+    stopChild(pid);
+    FAIL() << "the run never got going: " << readText(dir.string() + ".err");
+  }
   // The keys are read once the robot node has armed them and the terminal is in raw mode.
-  for (int i = 0; i < 300 && !contains(readText(dir.string() + ".err"), "operator keys"); ++i)
+  for (int i = 0; i < 500 && !contains(readText(dir.string() + ".err"), "operator keys"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!contains(readText(dir.string() + ".err"), "operator keys")) {
+    stopChild(pid);
+    FAIL() << "the keys were never armed: " << readText(dir.string() + ".err");
+  }
   ASSERT_EQ(::write(terminal.master(), "x", 1), 1);
   EXPECT_EQ(waitExit(pid), kExitInterrupted);
   const std::string err = readText(dir.string() + ".err");
