@@ -178,6 +178,12 @@ void LSFusionNode::reset() {
 
 void LSFusionNode::onEpisodePrepare(const EpisodeInfo& e) {
   if (!fusion_->selectsAt(e.episode)) return;
+  // A fresh run (no behavior yet) of a graph saved with an earlier run's generated modules: those
+  // are not this run's, and their ids are about to be built again. (A resumed run has its
+  // behaviors back from the checkpoint and keeps its modules.)
+  if (fusion_->behaviors().empty())
+    for (const auto& m : graph()->modules())
+      if (m->id().rfind(id() + "_B", 0) == 0) graph()->post(RemoveModule{m->id()});
   // Who is linked now, and the spaces of those the limit may drop (their records go with them).
   std::string active_space;
   std::vector<std::pair<std::string, std::string>> before;

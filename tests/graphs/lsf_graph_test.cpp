@@ -108,6 +108,32 @@ TEST(LsfGraph, BehaviorsAreBuiltInTheRunningGraphAndTransfersFollowTheirSources)
     }
 }
 
+// A graph saved from the workbench after a run holds that run's generated modules; a new run of
+// it starts from no behavior and builds its own, under the same ids, without a refused change.
+TEST(LsfGraph, AGraphSavedWithGeneratedModulesRunsAfresh) {
+  const auto file = smallLsfGraph("lsf-stale");
+  Json g = Json::parse(test::readText(file));
+  for (const auto& n : Json(g["nodes"]))
+    if (n["id"] == "s3_bf") {
+      Json stale = n;
+      stale["id"] = "lsf_B0_bf";
+      g["nodes"].push_back(stale);
+    }
+  g["links"].push_back({{"from", "s3_dof.joint_angles"}, {"to", "lsf_B0_bf.state"}});
+  std::ofstream(file) << g.dump(2);
+  RunOptions o;
+  o.graph_file = file;
+  o.out_dir = test::freshDir("lsf-stale-run");
+  o.episodes = 2;
+  const auto r = test::runGraph(o);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  for (const auto& e : eventsOf(o.out_dir, "add_module"))
+    EXPECT_FALSE(e.contains("refused")) << e.dump();
+  const auto sel = eventsOf(o.out_dir, "ls_selection");
+  ASSERT_FALSE(sel.empty());
+  EXPECT_EQ(sel[0]["behavior"], "B0");
+}
+
 TEST(LsfGraph, AResumedRunEqualsAnUninterruptedOne) {
   RunOptions o;
   o.graph_file = smallLsfGraph("lsf-resume");
