@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/core/json_value.h"
+#include "engine/file/graph_file.h"
 #include "tests/support/run_helpers.h"
 
 namespace skygraph {
@@ -132,6 +133,48 @@ TEST(LsfGraph, AGraphSavedWithGeneratedModulesRunsAfresh) {
   const auto sel = eventsOf(o.out_dir, "ls_selection");
   ASSERT_FALSE(sel.empty());
   EXPECT_EQ(sel[0]["behavior"], "B0");
+}
+
+// Bad LS fusion set-ups are refused at load naming the node and the parameter, or at the run's
+// start naming the missing template; nothing runs.
+TEST(LsfGraph, BadSetUpsAreRefusedNamingNodeAndParameter) {
+  auto withParams = [](const std::string& name, const Json& params) {
+    const auto file = smallLsfGraph(name);
+    Json g = Json::parse(test::readText(file));
+    for (auto& n : g["nodes"])
+      if (n["id"] == "lsf")
+        for (const auto& [k, v] : params.items()) n["params"][k] = v;
+    std::ofstream(file) << g.dump(2);
+    return file;
+  };
+  struct Case {
+    Json params;
+    std::string expected;
+  };
+  const Case load_cases[] = {
+      {{{"spaces", ""}}, "node 'lsf' (LSFusion): parameter 'spaces': names no space pair"},
+      {{{"strategies", "scratch,planning"}}, "parameter 'strategies': LS-planning needs"},
+      {{{"strategies", "scratch,guessing"}}, "'guessing' is not scratch, accelerating or freeing"},
+      {{{"f_accel", 1.0}}, "parameter 'f_accel': must be below 1"},
+      {{{"max_behaviors", 21}}, "parameter 'max_behaviors'"},
+      {{{"no_default_bfs", "s9"}}, "parameter 'no_default_bfs': 's9' is not one of `spaces`"},
+  };
+  int i = 0;
+  for (const auto& c : load_cases) {
+    const auto file = withParams("lsf-bad-" + std::to_string(i++), c.params);
+    const LoadResult r = loadGraphFile(file, test::registry());
+    EXPECT_FALSE(r.ok()) << c.expected;
+    EXPECT_NE(formatProblems(r.problems).find(c.expected), std::string::npos)
+        << formatProblems(r.problems);
+  }
+  // A space without its template: the run stops before its first episode, naming it.
+  RunOptions o;
+  o.graph_file = withParams("lsf-bad-space", {{"spaces", "s3,s5"}, {"no_default_bfs", ""}});
+  o.out_dir = test::freshDir("lsf-bad-space-run");
+  o.episodes = 1;
+  const auto r = test::runGraph(o);
+  EXPECT_NE(r.code, kExitOk);
+  EXPECT_NE(r.err.find("space 's5' has no template node 's5_bf'"), std::string::npos) << r.err;
 }
 
 TEST(LsfGraph, AResumedRunEqualsAnUninterruptedOne) {
