@@ -8,6 +8,7 @@ add_library(skygraph_sims
   chain_walk/chain_walk.cpp
   maze2d/maze2d_world.cpp
   maze2d/maze2d_node.cpp
+  ode/ode_world.cpp
   humanoid/humanoid_model.cpp
   humanoid/humanoid_node.cpp
   humanoid/dof_config.cpp

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include "sims/ode/ode_world.h"
 
 namespace skygraph::bioloid {
 namespace {
@@ -153,11 +154,6 @@ Eigen::VectorXd clampToLimits(const Eigen::VectorXd& q) {
   return c;
 }
 
-void initOdeOnce() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { dInitODE2(0); });
-}
-
 }  // namespace
 
 SpiderModel::SpiderModel(const SpiderOptions& options) : options_(options) {
@@ -166,8 +162,7 @@ SpiderModel::SpiderModel(const SpiderOptions& options) : options_(options) {
     throw std::invalid_argument("SpiderModel: servo_gain, max_speed and torque_limit must be > 0");
   if (!(options_.ir_min >= 0) || !(options_.ir_max > options_.ir_min))
     throw std::invalid_argument("SpiderModel: the IR range needs 0 <= ir_min < ir_max");
-  initOdeOnce();
-  dAllocateODEDataForThread(dAllocateMaskAll);
+  ode::initThread();
   build();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
   reset(q);
@@ -178,20 +173,14 @@ SpiderModel::~SpiderModel() {
   for (dGeomID g : geoms_) dGeomDestroy(g);
   dGeomDestroy(ground_);
   dGeomDestroy(wall_);
-  dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-  dWorldDestroy(world_);
-  dThreadingFreeImplementation(threading_);
+  ode::World w{world_, threading_};
+  ode::destroyWorld(w);
 }
 
 void SpiderModel::build() {
-  world_ = dWorldCreate();
-  // A threading object per world, so that two spiders can step in two threads (as the humanoid).
-  threading_ = dThreadingAllocateSelfThreadedImplementation();
-  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
-                                       threading_);
-  dWorldSetGravity(world_, 0, 0, -kGravity);
-  dWorldSetCFM(world_, kWorldCfm);
-  dWorldSetQuickStepNumIterations(world_, options_.quick_step_iterations);
+  const ode::World w = ode::createWorld(kGravity, kWorldCfm, options_.quick_step_iterations);
+  world_ = w.world;
+  threading_ = w.threading;
   contacts_ = dJointGroupCreate(0);
   ground_ = dCreatePlane(nullptr, 0, 0, 1, 0);
   // ODE's plane n.p = d is solid where n.p < d: with n = -x, everything beyond x = wall_x.

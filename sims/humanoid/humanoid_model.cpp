@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <mutex>
 #include <stdexcept>
+#include "sims/ode/ode_world.h"
 
 namespace skygraph::humanoid {
 namespace {
@@ -137,11 +138,6 @@ Eigen::Vector3d axisVector(Axis a) {
   return Eigen::Vector3d::UnitZ();
 }
 
-void initOdeOnce() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { dInitODE2(0); });
-}
-
 Eigen::Matrix3d toEigen(const dReal* r) {
   Eigen::Matrix3d m;
   for (int i = 0; i < 3; ++i)
@@ -185,9 +181,8 @@ HumanoidModel::HumanoidModel(const HumanoidOptions& options)
       options_.contact_cutoff_hz >= 0.5 / options_.time_step)
     throw std::invalid_argument(
         "HumanoidModel: the contact filter needs a cutoff in (0, half the step rate) and Q > 0");
-  initOdeOnce();
   // Collision uses per-thread scratch memory in ODE 0.16; allocating it is idempotent.
-  dAllocateODEDataForThread(dAllocateMaskAll);
+  ode::initThread();
   build();
   reset();
 }
@@ -197,21 +192,14 @@ HumanoidModel::~HumanoidModel() {
   // The geoms belong to no space, so nothing else destroys them.
   for (dGeomID g : geoms_) dGeomDestroy(g);
   dGeomDestroy(ground_);
-  dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-  dWorldDestroy(world_);
-  dThreadingFreeImplementation(threading_);
+  ode::World w{world_, threading_};
+  ode::destroyWorld(w);
 }
 
 void HumanoidModel::build() {
-  world_ = dWorldCreate();
-  // ODE's default stepping "threading" is one object for the whole process; a world of its own
-  // lets two robots step in two threads (seeds run side by side) without corrupting it.
-  threading_ = dThreadingAllocateSelfThreadedImplementation();
-  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
-                                       threading_);
-  dWorldSetGravity(world_, 0, 0, -kGravity);
-  dWorldSetCFM(world_, kWorldCfm);
-  dWorldSetQuickStepNumIterations(world_, options_.quick_step_iterations);
+  const ode::World w = ode::createWorld(kGravity, kWorldCfm, options_.quick_step_iterations);
+  world_ = w.world;
+  threading_ = w.threading;
   contacts_ = dJointGroupCreate(0);
   // No collision space: the candidate pairs are fixed (see collideAll), so the geoms live
   // outside any space and step() tests those pairs directly.
